@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.18)
+project(sigcl VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SIGCL_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+find_package(OpenCLHeaders REQUIRED)
+find_package(OpenCL REQUIRED)
+find_package(CLBlast REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+
+# Every kernels/*.cl file is compiled into the binary; CMake regenerates the table when any changes.
+file(GLOB SIGCL_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
+set(SIGCL_EMBEDDED_CPP ${CMAKE_BINARY_DIR}/generated/embedded_kernels.cpp)
+add_custom_command(
+  OUTPUT ${SIGCL_EMBEDDED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SIGCL_EMBEDDED_CPP} "-DSOURCES=${SIGCL_KERNEL_SOURCES}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/EmbedKernels.cmake
+  DEPENDS ${SIGCL_KERNEL_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/EmbedKernels.cmake
+  COMMENT "Embedding ${CMAKE_SOURCE_DIR}/kernels/*.cl"
+  VERBATIM)
+
+file(GLOB_RECURSE SIGCL_HOST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/host/*.cpp ${CMAKE_SOURCE_DIR}/model_io/*.cpp)
+list(FILTER SIGCL_HOST_SOURCES EXCLUDE REGEX "/host/cli/")
+
+add_library(sigcl_engine STATIC ${SIGCL_HOST_SOURCES} ${SIGCL_EMBEDDED_CPP})
+target_include_directories(sigcl_engine PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(sigcl_engine PUBLIC
+  CL_TARGET_OPENCL_VERSION=120 CL_USE_DEPRECATED_OPENCL_1_2_APIS)
+target_link_libraries(sigcl_engine PUBLIC
+  OpenCL::Headers OpenCL::OpenCL clblast Eigen3::Eigen onnx onnx_proto protobuf::libprotobuf
+  nlohmann_json::nlohmann_json)
+
+file(GLOB SIGCL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
+add_executable(sigcl ${SIGCL_CLI_SOURCES})
+target_link_libraries(sigcl PRIVATE sigcl_engine CLI11::CLI11)
+
+if(SIGCL_BUILD_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

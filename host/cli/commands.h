@@ -1,0 +1,13 @@
+#pragma once
+// Each `sigcl` sub-command lives in its own file and registers itself on the app here.
+#include <CLI/CLI.hpp>
+
+namespace sigcl::cli {
+
+void add_devices_command(CLI::App& app);
+void add_selftest_command(CLI::App& app);
+
+// The --device option every device-using command shares (index, cpu/gpu, or name substring).
+CLI::Option* add_device_option(CLI::App& cmd, std::string& spec);
+
+}  // namespace sigcl::cli

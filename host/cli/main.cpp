@@ -1,0 +1,29 @@
+// `sigcl`: the command-line front end. Exit codes: 0 success, 1 runtime failure (device, I/O),
+// 2 bad input (a flag, a file, a device name).
+#include <iostream>
+
+#include "host/cli/commands.h"
+#include "host/common/error.h"
+#include "host/runtime/cl_check.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "sigcl: SiGnature co-speech gesture diffusion with Joint Motion Integration, on any "
+      "OpenCL device"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "sigcl 0.1.0");
+  sigcl::cli::add_devices_command(app);
+  sigcl::cli::add_selftest_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const sigcl::InputError& e) {
+    std::cerr << "sigcl: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sigcl: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,131 @@
+#include "host/runtime/context.h"
+
+#include "host/runtime/kernel_sources.h"
+
+namespace sigcl::cl {
+
+void Kernel::set_raw(cl_uint i, std::size_t size, const void* value) {
+  cl_int err = clSetKernelArg(k_, i, size, value);
+  if (err != CL_SUCCESS)
+    throw_cl_error(err, "clSetKernelArg", __FILE__, __LINE__,
+                   "argument " + std::to_string(i) + " of kernel " + name_);
+}
+
+Context::Context(const DeviceInfo& device, bool profiling) : device_(device), profiling_(profiling) {
+  const cl_context_properties props[] = {
+      CL_CONTEXT_PLATFORM, reinterpret_cast<cl_context_properties>(device.platform), 0};
+  context_ = SIGCL_CL_RET(clCreateContext(props, 1, &device_.id, nullptr, nullptr, err));
+  const cl_command_queue_properties qprops = profiling ? CL_QUEUE_PROFILING_ENABLE : 0;
+  try {
+    queue_ = SIGCL_CL_RET(clCreateCommandQueue(context_, device_.id, qprops, err));
+  } catch (...) {
+    clReleaseContext(context_);
+    throw;
+  }
+}
+
+Context::~Context() {
+  if (queue_) clFinish(queue_);
+  for (auto& [key, p] : programs_) clReleaseProgram(p);
+  if (queue_) clReleaseCommandQueue(queue_);
+  if (context_) clReleaseContext(context_);
+}
+
+Buffer Context::alloc(std::size_t bytes, cl_mem_flags flags) {
+  return Buffer(context_, bytes, flags, mem_stats_);
+}
+
+void Context::write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset) {
+  if (bytes == 0) return;
+  SIGCL_CL(clEnqueueWriteBuffer(queue_, dst.get(), CL_TRUE, offset, bytes, src, 0, nullptr,
+                                nullptr));
+}
+
+void Context::read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset) {
+  if (bytes == 0) return;
+  SIGCL_CL(clEnqueueReadBuffer(queue_, src.get(), CL_TRUE, offset, bytes, dst, 0, nullptr,
+                               nullptr));
+}
+
+void Context::fill_zero(const Buffer& dst) {
+  const cl_uchar zero = 0;
+  if (dst.bytes() == 0) return;
+  SIGCL_CL(clEnqueueFillBuffer(queue_, dst.get(), &zero, 1, 0, dst.bytes(), 0, nullptr, nullptr));
+}
+
+cl_program Context::program(const std::vector<std::string>& sources, const std::string& options) {
+  std::string key;
+  for (const auto& s : sources) key += s + "+";
+  key += "|" + options;
+  if (auto it = programs_.find(key); it != programs_.end()) return it->second;
+
+  std::vector<std::string> texts;
+  for (const auto& s : sources) texts.push_back(kernel_source(s));
+  std::vector<const char*> ptrs;
+  std::vector<std::size_t> sizes;
+  for (const auto& t : texts) {
+    ptrs.push_back(t.c_str());
+    sizes.push_back(t.size());
+  }
+  cl_program p = SIGCL_CL_RET(clCreateProgramWithSource(
+      context_, static_cast<cl_uint>(ptrs.size()), ptrs.data(), sizes.data(), err));
+  const std::string opts = "-cl-std=CL1.2 " + options;
+  cl_int st = clBuildProgram(p, 1, &device_.id, opts.c_str(), nullptr, nullptr);
+  if (st != CL_SUCCESS) {
+    std::size_t log_size = 0;
+    clGetProgramBuildInfo(p, device_.id, CL_PROGRAM_BUILD_LOG, 0, nullptr, &log_size);
+    std::string log(log_size, '\0');
+    clGetProgramBuildInfo(p, device_.id, CL_PROGRAM_BUILD_LOG, log_size, log.data(), nullptr);
+    clReleaseProgram(p);
+    std::string names;
+    for (const auto& s : sources) names += (names.empty() ? "" : ", ") + s;
+    throw_cl_error(st, "clBuildProgram", __FILE__, __LINE__,
+                   "building " + names + " with options '" + opts + "' on " + device_.name +
+                       ":\n" + log);
+  }
+  programs_.emplace(key, p);
+  return p;
+}
+
+Kernel Context::kernel(const std::vector<std::string>& sources, const std::string& kernel_name,
+                       const std::string& options) {
+  cl_program p = program(sources, options);
+  cl_int err = CL_SUCCESS;
+  cl_kernel k = clCreateKernel(p, kernel_name.c_str(), &err);
+  if (err != CL_SUCCESS)
+    throw_cl_error(err, "clCreateKernel", __FILE__, __LINE__, "kernel '" + kernel_name + "'");
+  return Kernel(k, kernel_name);
+}
+
+Kernel Context::kernel(const std::string& source, const std::string& kernel_name,
+                       const std::string& options) {
+  return kernel(with_requirements(source), kernel_name, options);
+}
+
+void Context::launch(const Kernel& k, Range global, Range local, const std::string& label) {
+  std::array<std::size_t, 3> g{};
+  for (cl_uint d = 0; d < global.dims; ++d) {
+    const std::size_t l = local.v[d];
+    g[d] = (global.v[d] + l - 1) / l * l;
+  }
+  cl_event ev = nullptr;
+  cl_int err = clEnqueueNDRangeKernel(queue_, k.get(), global.dims, nullptr, g.data(),
+                                      local.v.data(), 0, nullptr, profiler_ ? &ev : nullptr);
+  if (err != CL_SUCCESS)
+    throw_cl_error(err, "clEnqueueNDRangeKernel", __FILE__, __LINE__,
+                   "kernel " + k.name() + " global " + std::to_string(g[0]) + "x" +
+                       std::to_string(g[1]) + "x" + std::to_string(g[2]) + " local " +
+                       std::to_string(local.v[0]) + "x" + std::to_string(local.v[1]) + "x" +
+                       std::to_string(local.v[2]));
+  if (profiler_) profiler_->record(label.empty() ? k.name() : label, ev);
+}
+
+void Context::finish() { SIGCL_CL(clFinish(queue_)); }
+
+void Context::set_profiler(Profiler* p) {
+  if (p && !profiling_)
+    throw RuntimeError("a profiler needs a context created with profiling enabled");
+  profiler_ = p;
+}
+
+}  // namespace sigcl::cl

@@ -1,0 +1,51 @@
+#pragma once
+// OpenCL platforms and devices as sigcl sees them, and the rule that picks one.
+#include <CL/cl.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sigcl::cl {
+
+struct DeviceInfo {
+  int index = 0;  // position across all platforms, as `sigcl devices` lists it
+  cl_platform_id platform = nullptr;
+  cl_device_id id = nullptr;
+  std::string platform_name;
+  std::string platform_version;
+  std::string name;
+  std::string vendor;
+  std::string driver_version;
+  std::string opencl_c_version;
+  cl_device_type type = 0;
+  std::uint32_t compute_units = 0;
+  std::uint32_t clock_mhz = 0;
+  std::uint64_t global_mem_bytes = 0;
+  std::uint64_t max_alloc_bytes = 0;
+  std::uint64_t local_mem_bytes = 0;
+  bool local_mem_is_global = false;  // CL_GLOBAL: local memory is emulated (PoCL on CPUs)
+  std::size_t max_work_group_size = 0;
+  bool fp16 = false;
+  bool fp64 = false;
+
+  bool is_cpu() const { return (type & CL_DEVICE_TYPE_CPU) != 0; }
+  bool is_gpu() const { return (type & CL_DEVICE_TYPE_GPU) != 0; }
+  std::string type_name() const;
+  // Stable across runs of one machine: used to key tuning caches.
+  std::string cache_key() const;
+};
+
+// Every device of every platform. Throws InputError with install advice when no platform exists.
+std::vector<DeviceInfo> list_devices();
+
+// The selection rule: an index, "cpu"/"gpu", or a case-insensitive substring of the device or
+// platform name. Empty `spec` means SIGCL_DEVICE, else the first GPU, else the first device.
+// Unknown specs throw InputError naming the request and listing what exists.
+DeviceInfo select_device(const std::vector<DeviceInfo>& devices, const std::string& spec);
+DeviceInfo select_device(const std::string& spec);
+
+// The spec that would be used for an empty --device: the SIGCL_DEVICE value, or "".
+std::string device_spec_from_env();
+
+}  // namespace sigcl::cl

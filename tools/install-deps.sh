@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian packages sigcl needs to build, test and run its reference tools.
+# Idempotent and non-interactive; run as root (or with sudo available) on Debian 12.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers pocl-opencl-icd clinfo
+  libclblast-dev libeigen3-dev
+  libonnx-dev libprotobuf-dev protobuf-compiler
+  catch2 libcli11-dev nlohmann-json3-dev
+  libsndfile1-dev libsoxr-dev libzip-dev zlib1g-dev
+  python3-torch python3-onnx python3-numpy python3-venv python3-matplotlib
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "sigcl: installing ${missing[*]}" >&2
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "sigcl: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
