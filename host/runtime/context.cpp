@@ -26,6 +26,7 @@ Context::Context(const DeviceInfo& device, bool profiling) : device_(device), pr
 
 Context::~Context() {
   if (queue_) clFinish(queue_);
+  kernels_.clear();
   for (auto& [key, p] : programs_) clReleaseProgram(p);
   if (queue_) clReleaseCommandQueue(queue_);
   if (context_) clReleaseContext(context_);
@@ -100,6 +101,14 @@ Kernel Context::kernel(const std::vector<std::string>& sources, const std::strin
 Kernel Context::kernel(const std::string& source, const std::string& kernel_name,
                        const std::string& options) {
   return kernel(with_requirements(source), kernel_name, options);
+}
+
+Kernel& Context::cached_kernel(const std::string& source, const std::string& kernel_name,
+                              const std::string& options) {
+  const std::string key = source + "|" + kernel_name + "|" + options;
+  auto it = kernels_.find(key);
+  if (it == kernels_.end()) it = kernels_.emplace(key, kernel(source, kernel_name, options)).first;
+  return it->second;
 }
 
 void Context::launch(const Kernel& k, Range global, Range local, const std::string& label) {

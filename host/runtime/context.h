@@ -107,6 +107,11 @@ class Context {
   Kernel kernel(const std::string& source, const std::string& kernel_name,
                 const std::string& options = {});
 
+  // A kernel object kept by the context and reused by every launch of an op (arguments are
+  // captured at enqueue time, so one object serves sequential launches on this queue).
+  Kernel& cached_kernel(const std::string& source, const std::string& kernel_name,
+                        const std::string& options = {});
+
   // Enqueues `k`. The global size is rounded up to a multiple of `local` per dimension (kernels
   // guard their bounds). With a profiler attached the launch is timed under `label` (default:
   // the kernel name).
@@ -124,6 +129,7 @@ class Context {
   cl_context context_ = nullptr;
   cl_command_queue queue_ = nullptr;
   std::map<std::string, cl_program> programs_;
+  std::map<std::string, Kernel> kernels_;
   Profiler* profiler_ = nullptr;
   std::shared_ptr<MemoryStats> mem_stats_ = std::make_shared<MemoryStats>();
 };

@@ -1,0 +1,104 @@
+// `sigcl ops test|perf`: every op against its reference, and timed against the device's peak.
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "host/cli/commands.h"
+#include "host/common/error.h"
+#include "host/ops/harness.h"
+
+namespace sigcl::cli {
+namespace {
+
+struct OpsOptions {
+  std::string device;
+  std::vector<std::string> only;  // --op NAME (repeatable)
+  bool json = false;
+  double min_seconds = 0.3;
+};
+
+std::vector<ops::OpCase> selected_cases(const OpsOptions& o) {
+  auto cases = ops::all_cases();
+  if (o.only.empty()) return cases;
+  const auto names = ops::op_names(cases);
+  for (const auto& want : o.only)
+    if (std::find(names.begin(), names.end(), want) == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw InputError("--op '" + want + "' is not an op; known ops: " + known);
+    }
+  std::vector<ops::OpCase> out;
+  for (auto& c : cases)
+    if (std::find(o.only.begin(), o.only.end(), c.op) != o.only.end()) out.push_back(std::move(c));
+  return out;
+}
+
+void run_tests(const OpsOptions& o) {
+  const auto cases = selected_cases(o);
+  cl::Context ctx(cl::select_device(o.device));
+  std::cout << "device: " << ctx.device().name << "\n";
+  int failed = 0;
+  for (const auto& c : cases) {
+    const ops::OpCheck r = c.test(ctx);
+    if (!r.passed()) ++failed;
+    std::printf("%-14s %-44s %s=%.3g tol=%.1g  %s\n", c.op.c_str(), c.shape.c_str(),
+                r.metric.c_str(), r.error, r.tolerance, r.passed() ? "ok" : "FAIL");
+  }
+  std::printf("%zu cases, %d failed\n", cases.size(), failed);
+  if (failed) throw RuntimeError(std::to_string(failed) + " op case(s) failed");
+}
+
+void run_perf(const OpsOptions& o) {
+  const auto cases = selected_cases(o);
+  cl::Context ctx(cl::select_device(o.device));
+  const ops::Peak peak = ops::measure_peak(ctx);
+  nlohmann::json records = nlohmann::json::array();
+  if (!o.json)
+    std::printf("device: %s\npeak: %.1f GFLOP/s (fp32 FMA), %.1f GB/s (copy)\n",
+                ctx.device().name.c_str(), peak.gflops, peak.gbps);
+  for (const auto& c : cases) {
+    if (!c.perf) continue;
+    const auto run = c.perf(ctx);
+    const ops::PerfSample t = ops::time_runs(ctx, run, o.min_seconds);
+    const double gflops = c.flops / t.median_seconds * 1e-9;
+    const double gbps = c.bytes / t.median_seconds * 1e-9;
+    const double fraction = c.flops > 0 ? gflops / peak.gflops : gbps / peak.gbps;
+    if (o.json) {
+      nlohmann::json r = {{"op", c.op},           {"shape", c.shape},
+                          {"seconds", t.median_seconds}, {"min_seconds", t.min_seconds},
+                          {"max_seconds", t.max_seconds}, {"repeats", t.repeats},
+                          {"gflops", gflops},     {"gbps", gbps},
+                          {"peak_gflops", peak.gflops}, {"peak_gbps", peak.gbps},
+                          {"fraction_of_peak", fraction}};
+      for (const auto& [k, v] : c.dims) r[k] = v;
+      records.push_back(r);
+    } else if (c.flops > 0) {
+      std::printf("%-14s %-44s %10.3f ms %8.1f GFLOP/s %5.1f%% of peak\n", c.op.c_str(),
+                  c.shape.c_str(), t.median_seconds * 1e3, gflops, 100 * fraction);
+    } else {
+      std::printf("%-14s %-44s %10.3f ms %8.1f GB/s    %5.1f%% of copy\n", c.op.c_str(),
+                  c.shape.c_str(), t.median_seconds * 1e3, gbps, 100 * fraction);
+    }
+  }
+  if (o.json) std::cout << records.dump(2) << "\n";
+}
+
+}  // namespace
+
+void add_ops_command(CLI::App& app) {
+  auto* ops_cmd = app.add_subcommand("ops", "Check every kernel against its reference, or time it");
+  ops_cmd->require_subcommand(1);
+  auto opts = std::make_shared<OpsOptions>();
+  auto* test = ops_cmd->add_subcommand("test", "Compare each op and shape with a host reference");
+  auto* perf = ops_cmd->add_subcommand("perf", "Time each op and shape against the device peak");
+  for (auto* cmd : {test, perf}) {
+    add_device_option(*cmd, opts->device);
+    cmd->add_option("--op", opts->only, "Only this op (repeatable)");
+  }
+  perf->add_flag("--json", opts->json, "Print JSON records instead of a table");
+  perf->add_option("--min-seconds", opts->min_seconds, "Timing budget per case (default 0.3)");
+  test->callback([opts] { run_tests(*opts); });
+  perf->callback([opts] { run_perf(*opts); });
+}
+
+}  // namespace sigcl::cli

@@ -1,0 +1,123 @@
+#include "host/ops/harness.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+namespace sigcl::ops {
+
+std::vector<OpCase> all_cases() {
+  std::vector<OpCase> all;
+  for (auto list : {normalize_cases}) {
+    auto cases = list();
+    all.insert(all.end(), std::make_move_iterator(cases.begin()),
+               std::make_move_iterator(cases.end()));
+  }
+  return all;
+}
+
+std::vector<std::string> op_names(const std::vector<OpCase>& cases) {
+  std::vector<std::string> names;
+  for (const auto& c : cases)
+    if (std::find(names.begin(), names.end(), c.op) == names.end()) names.push_back(c.op);
+  return names;
+}
+
+double max_abs_error(const std::vector<float>& got, const std::vector<float>& ref) {
+  if (got.size() != ref.size()) return INFINITY;
+  double e = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const double d = std::fabs(double(got[i]) - double(ref[i]));
+    if (!(d <= e)) e = d;  // NaN propagates as a failure
+  }
+  return e;
+}
+
+double relative_max_error(const std::vector<float>& got, const std::vector<float>& ref,
+                          double floor) {
+  double scale = floor;
+  for (float r : ref) scale = std::max(scale, double(std::fabs(r)));
+  return max_abs_error(got, ref) / scale;
+}
+
+std::vector<float> random_floats(std::size_t n, unsigned seed, float lo, float hi) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<float> dist(lo, hi);
+  std::vector<float> v(n);
+  for (auto& x : v) x = dist(gen);
+  return v;
+}
+
+PerfSample time_runs(cl::Context& ctx, const std::function<void()>& run, double min_total_seconds,
+                     int min_repeats) {
+  using clock = std::chrono::steady_clock;
+  run();  // warm-up: first launches compile kernels and touch memory
+  ctx.finish();
+  std::vector<double> times;
+  double total = 0;
+  while (static_cast<int>(times.size()) < min_repeats || total < min_total_seconds) {
+    const auto t0 = clock::now();
+    run();
+    ctx.finish();
+    const double s = std::chrono::duration<double>(clock::now() - t0).count();
+    times.push_back(s);
+    total += s;
+    if (times.size() >= 10000) break;
+  }
+  std::sort(times.begin(), times.end());
+  PerfSample p;
+  p.repeats = static_cast<int>(times.size());
+  p.min_seconds = times.front();
+  p.max_seconds = times.back();
+  const std::size_t n = times.size();
+  p.median_seconds = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+  return p;
+}
+
+Peak measure_peak(cl::Context& ctx) {
+  const auto& dev = ctx.device();
+  const bool cpu = dev.is_cpu();
+  Peak peak;
+  {
+    // CPUs: one work-item per group running explicit float16 chains; GPUs: many items per group.
+    const std::size_t local = cpu ? 1 : 128;
+    const std::size_t global = cpu ? std::size_t(dev.compute_units) * 32
+                                   : std::size_t(dev.compute_units) * 2048;
+    cl::Buffer out = ctx.alloc(global * sizeof(float));
+    cl::Kernel& k = ctx.cached_kernel("peak.cl", "peak_fma");
+    int iterations = 256;
+    const float a = 0.999f;
+    auto run = [&] {
+      k.args(iterations, a, out);
+      ctx.launch(k, cl::Range(global), cl::Range(local));
+    };
+    // Grow the loop until one run is long enough to time reliably.
+    for (;;) {
+      const double s = time_runs(ctx, run, 0.0, 1).median_seconds;
+      if (s > 0.02 || iterations > (1 << 24)) break;
+      iterations *= 4;
+    }
+    const double s = time_runs(ctx, run, 0.2, 5).median_seconds;
+    peak.gflops = double(global) * iterations * 8 * 16 * 2 / s * 1e-9;
+  }
+  {
+    const int n16 = 1 << 20;  // 64 MiB per buffer: far beyond caches
+    const std::size_t bytes = std::size_t(n16) * 16 * sizeof(float);
+    cl::Buffer src = ctx.alloc(bytes), dst = ctx.alloc(bytes);
+    ctx.fill_zero(src);
+    const int chunk = cpu ? n16 / int(dev.compute_units * 16) : 1;
+    const std::size_t global = (n16 + chunk - 1) / chunk;
+    const std::size_t local = cpu ? 1 : 256;
+    cl::Kernel& k = ctx.cached_kernel("peak.cl", "peak_copy");
+    auto run = [&] {
+      k.args(n16, chunk, src, dst);
+      ctx.launch(k, cl::Range(global), cl::Range(local));
+    };
+    const double s = time_runs(ctx, run, 0.2, 5).median_seconds;
+    peak.gbps = 2.0 * double(bytes) / s * 1e-9;
+  }
+  return peak;
+}
+
+}  // namespace sigcl::ops
