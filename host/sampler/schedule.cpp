@@ -1,0 +1,78 @@
+#include "host/sampler/schedule.h"
+
+#include <cfenv>
+#include <cmath>
+#include <string>
+
+#include "host/common/error.h"
+
+namespace sigcl::sampler {
+namespace {
+
+double alpha_bar_fn(double s) {
+  const double c = std::cos((s + 0.008) / 1.008 * M_PI / 2);
+  return c * c;
+}
+
+// Python's round(): half to even. std::nearbyint follows the rounding mode, which we pin.
+long round_half_even(double x) {
+  const int old = std::fegetround();
+  std::fesetround(FE_TONEAREST);
+  const double r = std::nearbyint(x);
+  std::fesetround(old);
+  return static_cast<long>(r);
+}
+
+}  // namespace
+
+std::vector<double> cosine_alpha_bar(int T) {
+  std::vector<double> alpha_bar(T);
+  double prod = 1.0;
+  for (int i = 0; i < T; ++i) {
+    const double beta =
+        std::min(1.0 - alpha_bar_fn(double(i + 1) / T) / alpha_bar_fn(double(i) / T), 0.999);
+    prod *= 1.0 - beta;
+    alpha_bar[i] = prod;
+  }
+  return alpha_bar;
+}
+
+std::vector<int> respaced_timesteps(int T, int K) {
+  if (T < 1 || K < 1 || K > T)
+    throw InputError("steps must be between 1 and the model's " + std::to_string(T) +
+                     " diffusion steps, got " + std::to_string(K));
+  std::vector<int> out;
+  for (int stride = 1; stride < T; ++stride) {
+    if ((T + stride - 1) / stride == K) {
+      for (int t = 0; t < T; t += stride) out.push_back(t);
+      return out;
+    }
+  }
+  const double frac = K > 1 ? double(T - 1) / double(K - 1) : 1.0;
+  for (int i = 0; i < K; ++i) out.push_back(static_cast<int>(round_half_even(i * frac)));
+  return out;
+}
+
+std::vector<DdimCoefficients> ddim_plan(int T, int K, double eta) {
+  const auto alpha_bar = cosine_alpha_bar(T);
+  const auto tau = respaced_timesteps(T, K);
+  std::vector<DdimCoefficients> plan;
+  for (int i = K - 1; i >= 0; --i) {
+    DdimCoefficients c;
+    c.timestep = tau[i];
+    c.alpha_bar_t = alpha_bar[tau[i]];
+    c.alpha_bar_prev = i > 0 ? alpha_bar[tau[i - 1]] : 1.0;
+    c.sigma = i > 0 ? eta * std::sqrt((1 - c.alpha_bar_prev) / (1 - c.alpha_bar_t)) *
+                          std::sqrt(1 - c.alpha_bar_t / c.alpha_bar_prev)
+                    : 0.0;
+    c.sqrt_alpha_bar_prev = std::sqrt(c.alpha_bar_prev);
+    c.c_eps = std::sqrt(std::max(0.0, 1 - c.alpha_bar_prev - c.sigma * c.sigma));
+    c.inv_sqrt_alpha_bar_t = 1 / std::sqrt(c.alpha_bar_t);
+    c.inv_sqrt_recip_m1 = 1 / std::sqrt(1 / c.alpha_bar_t - 1);
+    c.noise_stream = c.sigma > 0 ? K - i : 0;
+    plan.push_back(c);
+  }
+  return plan;
+}
+
+}  // namespace sigcl::sampler

@@ -1,0 +1,153 @@
+// Host-side sampling plans: schedule, respacing, DDIM coefficients, Double-Take windows, JMI
+// placement. Device-free; the engine's end-to-end goldens check the same rules again.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "host/common/error.h"
+#include "host/jmi/plan.h"
+#include "host/sampler/schedule.h"
+#include "host/sampler/windows.h"
+
+using namespace sigcl;
+
+namespace {
+std::vector<int> range(int begin, int end, int step) {
+  std::vector<int> v;
+  for (int t = begin; t < end; t += step) v.push_back(t);
+  return v;
+}
+double f(double s) { return std::pow(std::cos((s + 0.008) / 1.008 * M_PI / 2), 2); }
+}  // namespace
+
+TEST_CASE("ddimK respacing keeps the paper's timesteps", "[sampler]") {
+  CHECK(sampler::respaced_timesteps(1000, 100) == range(0, 1000, 10));
+  CHECK(sampler::respaced_timesteps(1000, 20) == range(0, 1000, 50));
+  CHECK(sampler::respaced_timesteps(1000, 1000) == range(0, 1000, 1));
+  CHECK(sampler::respaced_timesteps(1000, 3) == range(0, 1000, 334));
+  // No integer stride gives 1 or 37 steps: the fractional rule (frac = 999/36 = 27.75), which
+  // rounds half to even like Python: 2·27.75 = 55.5 → 56 but 6·27.75 = 166.5 → 166.
+  CHECK(sampler::respaced_timesteps(1000, 1) == std::vector<int>{0});
+  const auto k37 = sampler::respaced_timesteps(1000, 37);
+  REQUIRE(k37.size() == 37);
+  CHECK(k37[1] == 28);
+  CHECK(k37[2] == 56);
+  CHECK(k37[6] == 166);
+  CHECK(k37.back() == 999);
+  CHECK(std::is_sorted(k37.begin(), k37.end()));
+  CHECK_THROWS_AS(sampler::respaced_timesteps(1000, 0), InputError);
+  CHECK_THROWS_AS(sampler::respaced_timesteps(1000, 1001), InputError);
+}
+
+TEST_CASE("the cosine schedule telescopes to the closed form where beta is not clipped",
+          "[sampler]") {
+  const auto ab = sampler::cosine_alpha_bar(1000);
+  REQUIRE(ab.size() == 1000);
+  for (int t : {0, 1, 250, 500, 900}) CHECK(ab[t] == Approx(f((t + 1) / 1000.0) / f(0)).epsilon(1e-9));
+  for (int t = 1; t < 1000; ++t) CHECK(ab[t] < ab[t - 1]);
+  CHECK(ab.back() > 0);
+}
+
+TEST_CASE("DDIM coefficients: last step is clean, eta scales sigma, variance is preserved",
+          "[sampler]") {
+  for (double eta : {0.0, 0.5, 1.0}) {
+    const auto plan = sampler::ddim_plan(1000, 5, eta);
+    REQUIRE(plan.size() == 5);
+    CHECK(plan.front().timestep == 800);
+    CHECK(plan.back().timestep == 0);
+    CHECK(plan.back().alpha_bar_prev == 1.0);
+    CHECK(plan.back().sigma == 0.0);
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      const auto& c = plan[i];
+      INFO("eta " << eta << " iteration " << i);
+      CHECK(c.alpha_bar_prev + c.c_eps * c.c_eps + c.sigma * c.sigma == Approx(1.0));
+      if (eta == 0) CHECK(c.sigma == 0);
+      if (eta > 0 && i + 1 < plan.size()) {
+        CHECK(c.sigma > 0);
+        CHECK(c.noise_stream == static_cast<int>(i) + 1);
+      }
+      // A perfect x0 prediction recovers the noise exactly: eps = (x_t/√ab − x0)/√(1/ab − 1).
+      const double x0 = 0.3, eps = -1.2;
+      const double xt = std::sqrt(c.alpha_bar_t) * x0 + std::sqrt(1 - c.alpha_bar_t) * eps;
+      CHECK((xt * c.inv_sqrt_alpha_bar_t - x0) * c.inv_sqrt_recip_m1 == Approx(eps));
+    }
+  }
+}
+
+TEST_CASE("Double-Take plans windows per utterance and hands shake only inside one",
+          "[sampler]") {
+  const int W = 196, H = 30;
+  CHECK(sampler::windows_for(1, W, H) == 1);
+  CHECK(sampler::windows_for(30, W, H) == 1);
+  CHECK(sampler::windows_for(196, W, H) == 1);
+  CHECK(sampler::windows_for(197, W, H) == 2);
+  CHECK(sampler::windows_for(362, W, H) == 2);
+  CHECK(sampler::windows_for(363, W, H) == 3);
+
+  const auto plan = sampler::plan_windows({196, 400, 50}, {7, 8, 9}, W, H);
+  CHECK(plan.batch() == 1 + 3 + 1);
+  CHECK(plan.first_slot == std::vector<int>{0, 1, 4});
+  REQUIRE(plan.handshakes.size() == 2);
+  CHECK(plan.handshakes[0] == std::make_pair(1, 2));
+  CHECK(plan.handshakes[1] == std::make_pair(2, 3));
+  CHECK(plan.slots[3].start == 2 * (W - H));
+  CHECK(plan.slots[3].utterance_id == 8);
+
+  for (int u = 0; u < 3; ++u)
+    for (int g = 0; g < plan.lengths[u]; ++g) {
+      const auto [slot, local] = sampler::unfold_source(plan, u, g);
+      INFO("utterance " << u << " frame " << g);
+      REQUIRE(plan.slots[slot].utterance == u);
+      CHECK(plan.slots[slot].start + local == g);
+      CHECK(local < W);
+      if (plan.slots[slot].k > 0) CHECK(local >= H);
+    }
+  CHECK_THROWS_AS(sampler::plan_windows({100}, {0}, 50, 30), InputError);
+}
+
+TEST_CASE("JMI: word-midpoint timing, trapezoid profile, per-window segments", "[jmi]") {
+  // Word [1.0, 1.5] s at 30 FPS: midpoint frame 37.5 rounds up to 38; N_m = 21 starts 10 before.
+  CHECK(jmi::clip_start(1.0, 1.5, 21, 30) == 28);
+  CHECK(jmi::clip_start(0.0, 0.0, 10, 30) == -5);
+
+  const auto tau5 = jmi::tau_profile(5, 10);
+  REQUIRE(tau5.size() == 5);
+  CHECK(tau5[0] == Approx(1.0 / 11));
+  CHECK(tau5[2] == Approx(3.0 / 11));
+  CHECK(tau5[4] == Approx(1.0 / 11));
+  const auto tau30 = jmi::tau_profile(30, 10);
+  for (int i = 10; i < 20; ++i) CHECK(tau30[i] == 1.0f);
+  CHECK(tau30[9] == Approx(10.0 / 11));
+
+  const int W = 40, H = 8;
+  const auto plan = sampler::plan_windows({100, 30}, {0, 1}, W, H);
+  std::vector<jmi::TagRequest> tags = {
+      {0, 0, 20, 1.2, 1.4, 0.65f, 10},  // midpoint frame 39: crosses the window-0/1 boundary
+      {0, 1, 12, 0.1, 0.2, 0.65f, 10},  // starts before frame 0: clipped
+      {1, 0, 20, 0.5, 0.5, 1.0f, 3},
+      {0, 1, 12, 1.1, 1.1, 0.65f, 10},  // the same joints as tag 0 (same clip), earlier start
+  };
+  const auto placements = jmi::place_tags(tags, plan.lengths, 30);
+  REQUIRE(placements.size() == 4);
+  CHECK(placements[0].s_star == -1);  // midpoint frame 4.5 → 5, minus 6: clipped, sorts first
+  CHECK(placements[0].begin == 0);
+  CHECK(placements[1].tag.word_start == 1.1);  // s* = 33 − 6 = 27 before 39 − 10 = 29
+  CHECK(placements[2].s_star == 29);
+  CHECK(placements[3].tag.utterance == 1);
+
+  const auto segs = jmi::window_segments(plan, placements);
+  int crossing = 0;
+  for (const auto& s : segs) {
+    const auto& pl = placements[s.placement];
+    const int g = plan.slots[s.slot].start + s.local_begin;
+    CHECK(g - pl.s_star == s.clip_frame);
+    CHECK(s.local_begin >= 0);
+    CHECK(s.local_end <= W);
+    CHECK(plan.slots[s.slot].utterance == pl.tag.utterance);
+    if (s.placement == 2) ++crossing;
+  }
+  CHECK(crossing == 2);  // the boundary-crossing clip is cut into windows 0 and 1
+  for (std::size_t i = 1; i < segs.size(); ++i) {
+    CHECK(segs[i - 1].slot <= segs[i].slot);
+    if (segs[i - 1].slot == segs[i].slot) CHECK(segs[i - 1].placement < segs[i].placement);
+  }
+}
