@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""Export the SiGnature denoiser to ONNX (the contract of DESIGN §2, keys in docs/model_format.md).
+
+  tools/export_onnx.py --config paper|tiny|FILE.json --seed S --out F.onnx
+                       [--checkpoint state_dict.pt] [--vocab words.txt]
+"""
+import argparse
+import io
+import json
+import sys
+import time
+
+import onnx
+import torch
+from onnx import numpy_helper
+
+from npz_io import atomic_write
+from signature_config import SignatureConfig, load_config
+from signature_model import SignatureDenoiser, build_model
+
+OPSET = 17
+FORMAT_VERSION = 1
+INPUTS = ["x_t", "timestep", "audio", "text_tokens", "global_embedding"]
+DYNAMIC_AXES = {
+    "x_t": {0: "B", 1: "N"},
+    "timestep": {0: "B"},
+    "audio": {0: "B", 1: "NS"},
+    "text_tokens": {0: "B", 1: "N"},
+    "global_embedding": {0: "B"},
+    "x0": {0: "B", 1: "N"},
+}
+
+
+def example_inputs(cfg: SignatureConfig, batch: int = 2, frames: int = 5):
+    g = torch.Generator().manual_seed(0)
+    return (torch.randn(batch, frames, cfg.feature_dim, generator=g),
+            torch.randint(0, cfg.diffusion_steps, (batch,), generator=g),
+            torch.randn(batch, frames * cfg.samples_per_frame, generator=g),
+            torch.randint(0, cfg.vocab_size, (batch, frames), generator=g),
+            torch.randn(batch, cfg.d_global, generator=g))
+
+
+def metadata(cfg: SignatureConfig, untrained: bool, seed: int) -> dict:
+    keys = ["d_motion", "d_audio", "d_text", "d_model", "n_layers", "n_heads", "d_ff", "d_global",
+            "vocab_size", "window", "overlap", "audio_sample_rate", "samples_per_frame", "fps",
+            "diffusion_steps", "noise_schedule", "max_len", "n_joints", "feature_dim"]
+    meta = {k: str(getattr(cfg, k)) for k in keys}
+    meta.update({
+        "format_version": str(FORMAT_VERSION),
+        "layer_norm": "post",
+        "layer_norm_eps": "1e-05",
+        "activation": "gelu",
+        "audio_convs": json.dumps([[c.kernel, c.stride, c.pad, c.out] for c in cfg.audio_convs]),
+        "vocab": json.dumps(cfg.vocab, ensure_ascii=False),
+        "untrained": "true" if untrained else "false",
+    })
+    if untrained:
+        meta["seed"] = str(seed)
+    return {"signature." + k: v for k, v in meta.items()}
+
+
+def to_onnx(model: SignatureDenoiser, untrained: bool, seed: int) -> onnx.ModelProto:
+    buf = io.BytesIO()
+    with torch.no_grad():
+        torch.onnx.export(model, example_inputs(model.cfg), buf, opset_version=OPSET,
+                          do_constant_folding=False, input_names=INPUTS, output_names=["x0"],
+                          dynamic_axes=DYNAMIC_AXES)
+    proto = onnx.load_from_string(buf.getvalue())
+    present = {t.name for t in proto.graph.initializer}
+    # torch drops buffers the graph never reads; the engine needs them.
+    for name in ("motion_mean", "motion_std"):
+        if name not in present:
+            proto.graph.initializer.append(
+                numpy_helper.from_array(getattr(model, name).numpy(), name=name))
+    for k, v in metadata(model.cfg, untrained, seed).items():
+        proto.metadata_props.add(key=k, value=v)
+    return proto
+
+
+def save_atomic(proto: onnx.ModelProto, out: str) -> int:
+    data = proto.SerializeToString()
+    atomic_write(out, data)
+    return len(data)
+
+
+def export(cfg: SignatureConfig, seed: int, out: str, checkpoint: str = None) -> int:
+    torch.manual_seed(seed)
+    model = build_model(cfg, seed, checkpoint)
+    return save_atomic(to_onnx(model, untrained=checkpoint is None, seed=seed), out)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--config", required=True, help="paper, tiny or a JSON file")
+    ap.add_argument("--seed", type=int, default=0, help="seed of the untrained weights")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--checkpoint", help="a state_dict .pt of SignatureDenoiser (trained weights)")
+    ap.add_argument("--vocab", help="a word list, one per line, line k = id k (overrides the config)")
+    args = ap.parse_args(argv)
+    cfg = load_config(args.config)
+    if args.vocab:
+        with open(args.vocab, encoding="utf-8") as f:
+            words = [w.rstrip("\n") for w in f]
+        cfg = SignatureConfig(**{**cfg.__dict__, "vocab": words, "vocab_size": len(words)})
+    t0 = time.time()
+    size = export(cfg, args.seed, args.out, args.checkpoint)
+    print(f"export_onnx: {args.out}: {size / 1e6:.1f} MB in {time.time() - t0:.1f} s", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
