@@ -1,0 +1,157 @@
+#include "model_io/config.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <unordered_set>
+
+#include "host/motion/skeleton.h"
+#include "model_io/limits.h"
+#include "model_io/refuse.h"
+
+namespace sigcl::model_io {
+namespace {
+
+constexpr const char* kPrefix = "signature.";
+constexpr int kFormatVersion = 1;
+
+struct Reader {
+  const Metadata& meta;
+  const std::string& path;
+
+  const std::string& text(const std::string& key) const {
+    auto it = meta.find(kPrefix + key);
+    if (it == meta.end()) refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is missing");
+    return it->second;
+  }
+
+  [[noreturn]] void bad(const std::string& key, const std::string& value, const std::string& expected) const {
+    refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is '" + value + "', expected " + expected);
+  }
+
+  int integer(const std::string& key, int min = 1, int max = kMaxHyperParameter) const {
+    const std::string& s = text(key);
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || errno == ERANGE || v < min || v > max)
+      bad(key, s, "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    return static_cast<int>(v);
+  }
+
+  void require_text(const std::string& key, const std::string& want) const {
+    if (text(key) != want) bad(key, text(key), "'" + want + "'");
+  }
+
+  void require_equal(const std::string& key, int got, int want, const std::string& why) const {
+    if (got != want) bad(key, std::to_string(got), std::to_string(want) + " (" + why + ")");
+  }
+};
+
+std::vector<AudioConvSpec> parse_convs(const Reader& r) {
+  const std::string& s = r.text("audio_convs");
+  const auto j = nlohmann::json::parse(s, nullptr, /*allow_exceptions=*/false);
+  const char* expected = "a JSON array of [kernel, stride, pad, out_channels]";
+  if (!j.is_array() || j.empty()) r.bad("audio_convs", s, expected);
+  std::vector<AudioConvSpec> convs;
+  for (const auto& c : j) {
+    if (!c.is_array() || c.size() != 4) r.bad("audio_convs", s, expected);
+    for (const auto& v : c)
+      if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > kMaxHyperParameter)
+        r.bad("audio_convs", s, expected);
+    convs.push_back({c[0].get<int>(), c[1].get<int>(), c[2].get<int>(), c[3].get<int>()});
+    if (convs.back().kernel < 1 || convs.back().stride < 1 || convs.back().out_channels < 1)
+      r.bad("audio_convs", s, "kernel, stride and out_channels >= 1");
+  }
+  return convs;
+}
+
+float parse_positive_float(const Reader& r, const std::string& key) {
+  const std::string& s = r.text(key);
+  char* end = nullptr;
+  const float v = std::strtof(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v) || v <= 0.f) r.bad(key, s, "a positive number");
+  return v;
+}
+
+}  // namespace
+
+Config parse_config(const Metadata& meta, const std::string& path) {
+  const Reader r{meta, path};
+  Config c;
+  c.format_version = r.integer("format_version");
+  r.require_equal("format_version", c.format_version, kFormatVersion, "the version this sigcl reads");
+  c.d_motion = r.integer("d_motion");
+  c.d_audio = r.integer("d_audio");
+  c.d_text = r.integer("d_text");
+  c.d_model = r.integer("d_model");
+  r.require_equal("d_model", c.d_model, c.d_motion + c.d_audio + c.d_text, "d_motion + d_audio + d_text");
+  c.n_layers = r.integer("n_layers");
+  c.n_heads = r.integer("n_heads");
+  if (c.d_model % c.n_heads != 0)
+    r.bad("n_heads", std::to_string(c.n_heads), "a divisor of d_model = " + std::to_string(c.d_model));
+  c.d_ff = r.integer("d_ff");
+  c.d_global = r.integer("d_global");
+  c.vocab_size = r.integer("vocab_size", 2);
+  c.window = r.integer("window");
+  c.overlap = r.integer("overlap");
+  if (c.window < 2 * c.overlap)
+    r.bad("overlap", std::to_string(c.overlap), "at most window / 2 = " + std::to_string(c.window / 2));
+  c.fps = r.integer("fps");
+  r.require_equal("fps", c.fps, motion::kFps, "the engine's motion frame rate");
+  c.audio_sample_rate = r.integer("audio_sample_rate", 1, 1 << 24);
+  c.samples_per_frame = r.integer("samples_per_frame");
+  if (c.audio_sample_rate % c.fps != 0)
+    r.bad("audio_sample_rate", std::to_string(c.audio_sample_rate), "a multiple of fps");
+  r.require_equal("samples_per_frame", c.samples_per_frame, c.audio_sample_rate / c.fps,
+                  "audio_sample_rate / fps");
+  c.diffusion_steps = r.integer("diffusion_steps");
+  c.noise_schedule = r.text("noise_schedule");
+  r.require_text("noise_schedule", "cosine");
+  c.n_joints = r.integer("n_joints");
+  r.require_equal("n_joints", c.n_joints, motion::kJoints, "the SMPL-X rig");
+  c.feature_dim = r.integer("feature_dim");
+  r.require_equal("feature_dim", c.feature_dim, motion::kFeatures, "6J + 3 + 4");
+  c.pe_rows = r.integer("max_len");
+  if (c.pe_rows < std::max(c.diffusion_steps, c.window + 1))
+    r.bad("max_len", std::to_string(c.pe_rows), "at least max(diffusion_steps, window + 1)");
+  r.require_text("layer_norm", "post");
+  r.require_text("activation", "gelu");
+  c.layer_norm_eps = parse_positive_float(r, "layer_norm_eps");
+  c.audio_convs = parse_convs(r);
+  r.require_equal("audio_convs", c.audio_convs.back().out_channels, c.d_audio,
+                  "the last conv's out_channels must be d_audio");
+  return c;
+}
+
+std::vector<std::string> parse_vocab(const Metadata& meta, const Config& config, const std::string& path) {
+  const Reader r{meta, path};
+  const std::string& s = r.text("vocab");
+  const auto j = nlohmann::json::parse(s, nullptr, /*allow_exceptions=*/false);
+  const std::string expected = "a JSON array of " + std::to_string(config.vocab_size) +
+                               " distinct strings starting \"<pad>\", \"<unk>\"";
+  if (!j.is_array() || j.size() != static_cast<std::size_t>(config.vocab_size))
+    r.bad("vocab", s.substr(0, 40) + (s.size() > 40 ? "..." : ""), expected);
+  std::vector<std::string> vocab;
+  vocab.reserve(j.size());
+  for (const auto& w : j) {
+    if (!w.is_string()) r.bad("vocab", w.dump(), expected);
+    vocab.push_back(w.get<std::string>());
+  }
+  if (vocab[0] != "<pad>" || vocab[1] != "<unk>") r.bad("vocab", vocab[0] + ", " + vocab[1] + ", ...", expected);
+  std::unordered_set<std::string> seen;
+  for (const auto& w : vocab)
+    if (!seen.insert(w).second) r.bad("vocab", "... \"" + w + "\" twice ...", expected);
+  return vocab;
+}
+
+bool parse_untrained(const Metadata& meta, const std::string& path) {
+  const Reader r{meta, path};
+  const std::string& s = r.text("untrained");
+  if (s != "true" && s != "false") r.bad("untrained", s, "'true' or 'false'");
+  return s == "true";
+}
+
+}  // namespace sigcl::model_io
