@@ -3,6 +3,7 @@
 tests/data/forward_b{B}_n{N}.npz: inputs x_t, timestep, audio, text_tokens, global_embedding and
 the PyTorch reference output x0. Re-running reproduces the same bytes.
 """
+import argparse
 import os
 import sys
 
@@ -40,18 +41,21 @@ def forward_inputs(cfg, batch, frames, seed):
 
 
 def main():
-    os.makedirs(DATA, exist_ok=True)
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--out", default=DATA, help="folder to write (default tests/data)")
+    out = ap.parse_args().out
+    os.makedirs(out, exist_ok=True)
     cfg = load_config("tiny")
-    export(cfg, TINY_SEED, os.path.join(DATA, "tiny.onnx"))
+    export(cfg, TINY_SEED, os.path.join(out, "tiny.onnx"))
     model = build_model(cfg, TINY_SEED)
     for i, (batch, frames) in enumerate(FORWARD_CASES):
         inputs = forward_inputs(cfg, batch, frames, seed=100 + i)
         with torch.no_grad():
             x0 = model(*(torch.from_numpy(inputs[k]) for k in
                          ("x_t", "timestep", "audio", "text_tokens", "global_embedding")))
-        path = os.path.join(DATA, f"forward_b{batch}_n{frames}.npz")
+        path = os.path.join(out, f"forward_b{batch}_n{frames}.npz")
         save_npz(path, {**inputs, "x0": x0.numpy()})
-        print(f"make_goldens: {os.path.relpath(path)}", file=sys.stderr)
+        print(f"make_goldens: {path}", file=sys.stderr)
 
 
 if __name__ == "__main__":

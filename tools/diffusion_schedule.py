@@ -1,0 +1,36 @@
+"""Cosine schedule, ddimK respacing and the DDIM step of docs/sampling.md (float64)."""
+import math
+
+import numpy as np
+
+
+def alpha_bar_fn(s: float) -> float:
+    return math.cos((s + 0.008) / 1.008 * math.pi / 2) ** 2
+
+
+def alpha_bar(T: int) -> np.ndarray:
+    beta = np.array([min(1 - alpha_bar_fn((i + 1) / T) / alpha_bar_fn(i / T), 0.999) for i in range(T)])
+    return np.cumprod(1.0 - beta)
+
+
+def respaced_timesteps(T: int, K: int) -> np.ndarray:
+    """τ_0 < … < τ_{K-1}: the smallest integer stride s in [1, T) with len(range(0, T, s)) == K,
+    else guided-diffusion's fractional rule with round-half-even."""
+    if not 1 <= K <= T:
+        raise ValueError(f"K = {K} steps, expected 1..{T}")
+    for s in range(1, T):
+        if len(range(0, T, s)) == K:
+            return np.arange(0, T, s, dtype=np.int64)
+    if K == T:
+        return np.arange(T, dtype=np.int64)
+    frac = (T - 1) / (K - 1) if K > 1 else 1.0
+    return np.array([round(i * frac) for i in range(K)], dtype=np.int64)
+
+
+def ddim_step(x_t, x0_hat, ab_t: float, ab_prev: float, eta: float, z):
+    eps = (x_t / math.sqrt(ab_t) - x0_hat) / math.sqrt(1.0 / ab_t - 1.0)
+    sigma = eta * math.sqrt((1 - ab_prev) / (1 - ab_t)) * math.sqrt(1 - ab_t / ab_prev)
+    x_prev = math.sqrt(ab_prev) * x0_hat + math.sqrt(max(1 - ab_prev - sigma ** 2, 0.0)) * eps
+    if sigma > 0:
+        x_prev = x_prev + sigma * z
+    return x_prev
