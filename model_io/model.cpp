@@ -121,7 +121,7 @@ int Model::token_id(const std::string& word) const {
 Model load_model(const std::string& path) {
   Model m;
   m.path = path;
-  const onnx::ModelProto proto = read_model_proto(path, &m.file_bytes);
+  onnx::ModelProto proto = read_model_proto(path, &m.file_bytes);
   const onnx::GraphProto& g = proto.graph();
   m.metadata = read_metadata(proto, path);
   m.config = parse_config(m.metadata, path);
@@ -151,6 +151,9 @@ Model load_model(const std::string& path) {
       check_finite(*d.tensor, spec.name, path);
       if (!d.external_file.empty() && external_files.insert(d.external_file).second) m.file_bytes += d.external_file_bytes;
       slot = std::move(d.tensor);
+      // The bytes now live in aligned storage: drop the protobuf copy so a 2 GiB file does not
+      // peak at twice its size. (`proto` is a non-const local; the index only views it as const.)
+      std::string().swap(*const_cast<onnx::TensorProto&>(t).mutable_raw_data());
     }
     m.tensors_[spec.name] = slot;
     if (spec.parameter) m.parameter_count_ += static_cast<std::uint64_t>(slot->numel());

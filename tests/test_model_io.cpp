@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model_io/model.h"
+#include "model_io/tensor_decode.h"
 #include "tests/support.h"
 #include "tests/test_model_io_edit.h"
 
@@ -180,4 +181,34 @@ TEST_CASE("a model file over 64 MB loads", "[model_io]") {
   CHECK(w.shape == std::vector<std::int64_t>{d, d_ff});
   CHECK(w.f32()[1234567] == static_cast<float>(1234567 % 1000) * 1e-3f);
   CHECK(seconds < 5.0);
+}
+
+TEST_CASE("int64 and int32 tensors decode from raw_data and typed fields", "[model_io]") {
+  onnx::TensorProto t;
+  t.set_name("ids");
+  t.add_dims(2);
+  t.add_dims(3);
+  t.set_data_type(onnx::TensorProto::INT64);
+  const std::int64_t want64[6] = {0, -1, 1ll << 40, 7, -(1ll << 50), 3};
+  for (auto v : want64) t.add_int64_data(v);
+  auto typed = model_io::decode_tensor(t, "mem").tensor;
+  CHECK(typed->dtype == model_io::DType::i64);
+  CHECK(std::vector<std::int64_t>(typed->i64(), typed->i64() + 6) == std::vector<std::int64_t>(want64, want64 + 6));
+  CHECK_THROWS_AS(typed->f32(), std::logic_error);
+
+  t.clear_int64_data();
+  t.set_raw_data(want64, sizeof want64);
+  auto raw = model_io::decode_tensor(t, "mem").tensor;
+  CHECK(std::vector<std::int64_t>(raw->i64(), raw->i64() + 6) == std::vector<std::int64_t>(want64, want64 + 6));
+
+  onnx::TensorProto s;
+  s.set_name("small");
+  s.add_dims(4);
+  s.set_data_type(onnx::TensorProto::INT32);
+  for (int v : {5, -6, 7, -8}) s.add_int32_data(v);
+  auto i32 = model_io::decode_tensor(s, "mem").tensor;
+  CHECK(std::vector<std::int32_t>(i32->i32(), i32->i32() + 4) == std::vector<std::int32_t>{5, -6, 7, -8});
+  CHECK(reinterpret_cast<std::uintptr_t>(i32->data()) % 64 == 0);
+  s.add_int32_data(9);  // five values for four elements
+  CHECK_THROWS_WITH(model_io::decode_tensor(s, "mem"), "mem: tensor 'small' has 5 values, expected 4 for shape [4]");
 }

@@ -100,3 +100,32 @@ def schedule_pieces(T: int, ks=(1000, 100, 20, 5, 1)) -> dict:
         out[f"timesteps_k{K}"] = taus
         out[f"alpha_bar_k{K}"] = ab[taus]
     return out
+
+
+def main(argv=None):
+    """Run one case: `reference_sampler.py --model F.onnx --case sampler_inputs.npz --steps K
+    --eta E --mode M --out out.npz` writes u{u}_out [L, C] (normalised) like the goldens."""
+    import argparse
+
+    from npz_io import save_npz
+    from onnx_reference import load_reference
+    from sampler_case import load_case
+
+    ap = argparse.ArgumentParser(description=main.__doc__)
+    ap.add_argument("--model", required=True)
+    ap.add_argument("--case", required=True, help="inputs in the layout of tests/data/README.md")
+    ap.add_argument("--steps", type=int, default=5)
+    ap.add_argument("--eta", type=float, default=0.0)
+    ap.add_argument("--mode", default="jmi", choices=MODES)
+    ap.add_argument("--seed", type=int, help="override the case's seed")
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args(argv)
+    model = load_reference(args.model)
+    utterances, tags, params = load_case(args.case, model)
+    seed = params["seed"] if args.seed is None else args.seed
+    outs = sample(model, utterances, tags, seed, args.steps, args.eta, args.mode, params["lambda_inj"])
+    save_npz(args.out, {f"u{u}_out": o.astype(np.float32) for u, o in enumerate(outs)})
+
+
+if __name__ == "__main__":
+    main()

@@ -186,6 +186,17 @@ class SamplerTest(unittest.TestCase):
 
 
 class GoldensTest(unittest.TestCase):
+    def test_a_sampler_golden_reproduces_from_the_files_alone(self):
+        data = os.path.join(HERE, "..", "tests", "data")
+        with tempfile.TemporaryDirectory() as out:
+            dst = os.path.join(out, "out.npz")
+            subprocess.run([sys.executable, os.path.join(HERE, "reference_sampler.py"), "--model",
+                            os.path.join(data, "tiny.onnx"), "--case", os.path.join(data, "sampler_inputs.npz"),
+                            "--steps", "5", "--eta", "0.5", "--mode", "jmi", "--out", dst], check=True)
+            got, want = np.load(dst), np.load(os.path.join(data, "sampler_jmi_eta05.npz"))
+            for u in range(2):
+                np.testing.assert_allclose(got[f"u{u}_out"], want[f"u{u}_out"], atol=1e-5)
+
     def test_goldens_regenerate_byte_for_byte(self):
         data = os.path.join(HERE, "..", "tests", "data")
         with tempfile.TemporaryDirectory() as out:
