@@ -46,6 +46,19 @@ target_link_libraries(sigcl_engine PUBLIC
   OpenCL::Headers OpenCL::OpenCL clblast Eigen3::Eigen onnx onnx_proto protobuf::libprotobuf
   nlohmann_json::nlohmann_json)
 
+# File formats (host/io): audio via libsndfile + libsoxr, .npz via libzip (zlib), JSON via nlohmann.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SIGCL_IO_DEPS REQUIRED IMPORTED_TARGET sndfile soxr libzip zlib)
+target_link_libraries(sigcl_engine PUBLIC PkgConfig::SIGCL_IO_DEPS)
+# The neutral SMPL-X joint table (data/) is compiled in, so BVH export needs no file at run time.
+set(SIGCL_SMPLX_TABLE ${CMAKE_SOURCE_DIR}/data/smplx_neutral_joints.csv)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SIGCL_SMPLX_TABLE})
+file(READ ${SIGCL_SMPLX_TABLE} SIGCL_SMPLX_TABLE_TEXT)
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/smplx_neutral_joints.cpp
+  CONTENT "// Generated from data/smplx_neutral_joints.csv by CMakeLists.txt.\nnamespace sigcl::motion {\nextern const char* const kSmplxNeutralJointsCsv;\nconst char* const kSmplxNeutralJointsCsv = R\"csv(@SIGCL_SMPLX_TABLE_TEXT@)csv\";\n}\n"
+  @ONLY)
+target_sources(sigcl_engine PRIVATE ${CMAKE_BINARY_DIR}/generated/smplx_neutral_joints.cpp)
+
 file(GLOB SIGCL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(sigcl ${SIGCL_CLI_SOURCES})
 target_link_libraries(sigcl PRIVATE sigcl_engine CLI11::CLI11)

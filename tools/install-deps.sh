@@ -11,6 +11,7 @@ packages=(
   catch2 libcli11-dev nlohmann-json3-dev
   libsndfile1-dev libsoxr-dev libzip-dev zlib1g-dev
   python3-torch python3-onnx python3-numpy python3-venv python3-matplotlib
+  espeak-ng
 )
 
 missing=()

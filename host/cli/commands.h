@@ -6,6 +6,7 @@ namespace sigcl::cli {
 
 void add_devices_command(CLI::App& app);
 void add_selftest_command(CLI::App& app);
+void add_gesture_mask_command(CLI::App& app);
 
 // The --device option every device-using command shares (index, cpu/gpu, or name substring).
 CLI::Option* add_device_option(CLI::App& cmd, std::string& spec);

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "sigcl 0.1.0");
   sigcl::cli::add_devices_command(app);
   sigcl::cli::add_selftest_command(app);
+  sigcl::cli::add_gesture_mask_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

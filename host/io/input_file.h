@@ -1,0 +1,29 @@
+#pragma once
+// Reading a user's file whole, and the one-line `InputError` every parser raises.
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "host/common/error.h"
+
+namespace sigcl::io {
+
+// The largest file any `load_*` wrapper reads into memory. Bigger files are refused before a
+// byte is read, so a stray path to a disk image cannot exhaust memory.
+constexpr std::size_t kMaxInputFileBytes = std::size_t(2) << 30;  // 2 GiB
+
+// The whole file at `path`; `max_bytes` caps it (InputError naming the file when exceeded,
+// when missing, or when it is a folder).
+std::string read_input_file(const std::string& path, std::size_t max_bytes = kMaxInputFileBytes);
+
+// `origin: what`, as an InputError. Every parser reports through this so messages read alike.
+[[noreturn]] void fail_input(const std::string& origin, const std::string& what);
+
+// `"text"` with control characters escaped and long text cut, for quoting user data in a
+// one-line message.
+std::string quoted(std::string_view text, std::size_t max_chars = 40);
+
+// Line number (1-based) of byte `offset` in `text`.
+int line_of(std::string_view text, std::size_t offset);
+
+}  // namespace sigcl::io

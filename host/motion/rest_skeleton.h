@@ -1,0 +1,28 @@
+#pragma once
+// Where the 55 SMPL-X joints sit in the rest (T-)pose, in metres: what a BVH needs for its bone
+// offsets. From the table committed in data/ (compiled in), or from a user's SMPL-X model file.
+#include <array>
+#include <string>
+
+#include "host/motion/rotation.h"
+#include "host/motion/skeleton.h"
+
+namespace sigcl::motion {
+
+struct RestSkeleton {
+  std::array<Vec3, kJoints> joints{};  // world positions, SMPL-X frame (+Y up, +Z forward)
+  std::string source;                  // where they came from, for messages and file headers
+};
+
+// data/smplx_neutral_joints.csv: `index,name,parent,x,y,z` rows, '#' comments. Names and parents
+// must match DESIGN §1 exactly.
+RestSkeleton parse_rest_skeleton_csv(const std::string& text, const std::string& origin);
+// The compiled-in neutral table (see the source notes in data/smplx_neutral_joints.csv).
+const RestSkeleton& neutral_rest_skeleton();
+
+// Joints = J_regressor · v_template of an SMPL-X model .npz (e.g. SMPLX_NEUTRAL.npz): the
+// regressor's first 55 rows. `bytes` is the whole file.
+RestSkeleton rest_skeleton_from_smplx_model(std::string bytes, const std::string& origin);
+RestSkeleton load_smplx_model_skeleton(const std::string& path);
+
+}  // namespace sigcl::motion
