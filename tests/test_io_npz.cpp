@@ -76,18 +76,12 @@ TEST_CASE("npz: numpy reads what NpzWriter wrote", "[io][npz]") {
   w.add("a", NpyArray::from_float32({2, 3}, {0, 1, 2, 3, 4, 5}));
   w.add("s", NpyArray::from_string("smplx2020"));
   w.write(path);
-  const std::string cmd =
-      "/usr/bin/python3 -c \"import numpy as np; d = np.load('" + path +
-      "'); assert d['a'].shape == (2, 3) and d['a'].dtype == np.float32 and d['a'][1, 2] == 5; "
-      "assert str(d['s']) == 'smplx2020'; print('ok')\" 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[256] = {0};
-  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, p);
-  const int status = pclose(p);
-  INFO(std::string(buf, n));
-  CHECK(status == 0);
-  CHECK(std::string(buf, n) == "ok\n");
+  const auto r = test::run_numpy("d = np.load('" + path +
+                                  "'); assert d['a'].shape == (2, 3) and d['a'].dtype == np.float32 and d['a'][1, 2] == 5; "
+                                  "assert str(d['s']) == 'smplx2020'; print('ok')");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(r.output == "ok\n");
 }
 
 TEST_CASE("npz: a member declaring more than the limit is refused before it is inflated", "[io][npz]") {

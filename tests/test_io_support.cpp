@@ -1,6 +1,7 @@
 #include "tests/test_io_support.h"
 
 #include <sndfile.h>
+#include <sys/wait.h>
 
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -78,6 +79,18 @@ void check_input_error(const std::function<void()>& f, const std::vector<std::st
     INFO("expected to contain: " << p);
     CHECK(msg.find(p) != std::string::npos);
   }
+}
+
+CliResult run_numpy(const std::string& code) {
+  const std::string cmd = "/usr/bin/python3 -c \"import numpy as np; " + code + "\" 2>&1";
+  CliResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 std::string source_path(const std::string& relative) { return std::string(SIGCL_SOURCE_DIR) + "/" + relative; }

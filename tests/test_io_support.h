@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/support.h"
+
 namespace sigcl::test {
 
 std::string write_text(const std::string& path, const std::string& text);  // returns path
@@ -28,6 +30,10 @@ std::string input_error_of(const std::function<void()>& f);
 // Checks that `f` throws an InputError whose message is one line holding every one of `parts`
 // (typically the file name and the field or problem).
 void check_input_error(const std::function<void()>& f, const std::vector<std::string>& parts);
+
+// Runs `code` in Debian's /usr/bin/python3 after `import numpy as np` (the reference reader of
+// .npy/.npz); stdout and stderr together.
+CliResult run_numpy(const std::string& code);
 
 std::string source_path(const std::string& relative);  // a path inside the source tree
 

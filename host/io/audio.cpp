@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <stdexcept>
 
 #include "host/common/error.h"
 #include "host/io/input_file.h"
@@ -77,6 +78,7 @@ std::vector<float> resample_audio(const std::vector<float>& in, int from_rate, i
 }
 
 Audio decode_audio(std::string_view bytes, const std::string& origin, int target_rate) {
+  if (target_rate < 1) throw std::invalid_argument("decode_audio: target rate must be positive");
   if (bytes.empty()) fail_input(origin, "empty file, expected audio (WAV, FLAC or OGG)");
   check_wav_complete(bytes, origin);
   Memory mem{bytes.data(), static_cast<sf_count_t>(bytes.size()), 0};
@@ -92,7 +94,7 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
   if (info.frames <= 0) fail_input(origin, "holds no audio samples");
   const double seconds = static_cast<double>(info.frames) / info.samplerate;
   if (seconds > kMaxAudioSeconds)
-    fail_input(origin, std::to_string(seconds) + " s of audio, more than the limit of " +
+    fail_input(origin, number_text(seconds) + " s of audio, more than the limit of " +
                            std::to_string(static_cast<int>(kMaxAudioSeconds)) + " s");
 
   Audio a;
@@ -112,7 +114,7 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
         const float v = chunk[static_cast<std::size_t>(i) * info.channels + c];
         if (!std::isfinite(v))
           fail_input(origin, "sample " + std::to_string(got + i) + " (channel " + std::to_string(c) + ") is " +
-                                 std::to_string(v) + ", expected a finite value");
+                                 number_text(v) + ", expected a finite value");
         sum += v;
       }
       mono[static_cast<std::size_t>(got + i)] = static_cast<float>(sum / info.channels);

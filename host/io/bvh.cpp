@@ -67,7 +67,8 @@ struct Tokens {
   const std::string* origin;
 
   bool done() const { return pos >= items.size(); }
-  int line() const { return done() ? (items.empty() ? 1 : items.back().second) : items[pos].second; }
+  // Errors are about the token just read (or, at the end, the last one).
+  int line() const { return items.empty() ? 1 : items[pos == 0 ? 0 : pos - 1].second; }
   [[noreturn]] void fail(const std::string& what) const {
     fail_input(*origin, "line " + std::to_string(line()) + ": " + what);
   }

@@ -17,7 +17,7 @@ std::vector<float> parse_global_embedding(std::string_view bytes, const std::str
     fail_input(origin, "expected float32 or float64 values, got " + a.descr());
   std::vector<float> v = a.as_float32();
   for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i])) fail_input(origin, "value " + std::to_string(i) + " is " + std::to_string(v[i]) + ", expected finite");
+    if (!std::isfinite(v[i])) fail_input(origin, "value " + std::to_string(i) + " is " + number_text(v[i]) + ", expected finite");
   return v;
 }
 

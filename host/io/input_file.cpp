@@ -55,6 +55,12 @@ std::string quoted(std::string_view text, std::size_t max_chars) {
   return out + "\"";
 }
 
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 int line_of(std::string_view text, std::size_t offset) {
   int line = 1;
   for (std::size_t i = 0; i < offset && i < text.size(); ++i)

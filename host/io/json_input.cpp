@@ -45,6 +45,10 @@ nlohmann::json parse_json(std::string_view text, const std::string& origin) {
     // "[json.exception.parse_error.101] parse error at line 1, column 2: ..." -> from "line".
     const auto at = what.find("line ");
     fail_input(origin, "invalid JSON: " + (at == std::string::npos ? what : what.substr(at)));
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number too large for a double
+    std::string what = e.what();
+    const auto at = what.find("] ");
+    fail_input(origin, "invalid JSON: " + (at == std::string::npos ? what : what.substr(at + 2)));
   }
 }
 

@@ -207,7 +207,7 @@ std::vector<Out> convert(const NpyArray& a, bool integral_only) {
         fail_input(a.origin, "expected a numeric array, got strings (" + a.descr() + ")");
     }
     if (integral_only && !(std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9.2e18))
-      fail_input(a.origin, "expected integers, element " + std::to_string(i) + " is " + std::to_string(v));
+      fail_input(a.origin, "expected integers, element " + std::to_string(i) + " is " + number_text(v));
     out[i] = static_cast<Out>(v);
   }
   return out;

@@ -18,7 +18,7 @@ std::vector<double> rows(const NpyArray& a, std::size_t width, const std::string
   std::vector<double> v = a.as_float64();
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
-      fail_input(a.origin, "non-finite value " + std::to_string(v[i]) + " at frame " +
+      fail_input(a.origin, "non-finite value " + number_text(v[i]) + " at frame " +
                                std::to_string(i / width) + ", column " + std::to_string(i % width));
   return v;
 }
@@ -35,13 +35,13 @@ motion::PoseTrack parse_smplx_poses(std::string bytes, const std::string& origin
   const double rate = npz.get(rate_key).as_scalar();
   if (!(rate > 0 && rate <= kMaxClipFps))
     fail_input(origin + ": " + rate_key, "expected a frame rate in (0, " + std::to_string(int(kMaxClipFps)) +
-                                             "], got " + std::to_string(rate));
+                                             "], got " + number_text(rate));
   motion::PoseTrack track;
   track.poses = rows(npz.get("poses"), motion::kPoseWidth, "55 SMPL-X joints x 3 axis-angle");
   track.n_frames = static_cast<int>(track.poses.size() / motion::kPoseWidth);
   if (track.n_frames < 1) fail_input(origin + ": poses", "expected at least one frame, got 0");
   if (track.n_frames / rate > kMaxClipSeconds)
-    fail_input(origin + ": poses", std::to_string(track.n_frames) + " frames at " + std::to_string(rate) +
+    fail_input(origin + ": poses", std::to_string(track.n_frames) + " frames at " + number_text(rate) +
                                        " FPS is longer than the limit of " + std::to_string(int(kMaxClipSeconds)) + " s");
   if (npz.has("trans")) {
     track.trans = rows(npz.get("trans"), 3, "root translation xyz");

@@ -94,7 +94,7 @@ std::vector<Tag> parse_tags_json(std::string_view text, const std::string& origi
     } else {
       const JsonField t = e.at("time");
       const double s = t.as_number();
-      if (s < 0) fail_input(origin, t.path() + ": time " + std::to_string(s) + " s is negative");
+      if (s < 0) fail_input(origin, t.path() + ": time " + number_text(s) + " s is negative");
       tag.time = s;
     }
     tags.push_back(std::move(tag));

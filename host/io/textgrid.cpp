@@ -13,11 +13,20 @@ namespace sigcl::io {
 namespace {
 
 struct Token {
-  enum Kind { kString, kNumber, kFlag } kind;
+  enum Kind { kString, kNumber, kFlag, kWord } kind;  // kWord: a bare word that is no Praat label
   std::string text;
   double number = 0;
   int line = 0;
 };
+
+bool is_label(const std::string& w) {
+  static const char* kLabels[] = {"File", "type", "Object", "class", "xmin", "xmax", "tiers?", "size", "item",
+                                  "intervals", "intervals:", "points", "points:", "name", "text", "number",
+                                  "mark", "=", ":", "]:"};
+  for (const char* l : kLabels)
+    if (w == l) return true;
+  return false;
+}
 
 std::vector<Token> tokenize(const std::string& s, const std::string& origin) {
   std::vector<Token> out;
@@ -63,11 +72,13 @@ std::vector<Token> tokenize(const std::string& s, const std::string& origin) {
       const std::string word = s.substr(i, j - i);
       char* end = nullptr;
       const double v = std::strtod(word.c_str(), &end);
-      // A whole word that reads as a number is a value; anything else ("xmin", "=") a label.
+      // A whole word that reads as a number is a value, Praat's labels ("xmin", "=") are skipped,
+      // anything else is kept so that the error points at it.
       if (end != word.c_str() && *end == '\0') out.push_back({Token::kNumber, word, v, line});
+      else if (!is_label(word)) out.push_back({Token::kWord, word, 0, line});
       i = j;
     }
-    if (out.size() > 8 * kMaxWords) fail_input(origin, "too many values for a TextGrid");
+    if (out.size() > 4 * kMaxTextGridIntervals) fail_input(origin, "too many values for a TextGrid");
   }
   return out;
 }
@@ -97,8 +108,8 @@ class Reader {
   }
   std::size_t count(const char* what, std::size_t max) {
     const double v = number(what);
-    if (v < 0 || v != std::floor(v)) fail(std::string(what) + " must be a whole number, got " + std::to_string(v));
-    if (v > static_cast<double>(max)) fail(std::string(what) + " " + std::to_string(v) + " is above the limit of " + std::to_string(max));
+    if (v < 0 || v != std::floor(v)) fail(std::string(what) + " must be a whole number, got " + number_text(v));
+    if (v > static_cast<double>(max)) fail(std::string(what) + " " + number_text(v) + " is above the limit of " + std::to_string(max));
     return static_cast<std::size_t>(v);
   }
   int line() const { return done() ? 0 : t_[pos_].line; }
@@ -148,7 +159,7 @@ std::vector<Word> parse_textgrid(std::string_view bytes, const std::string& orig
     r.number("tier xmin");
     r.number("tier xmax");
     if (cls == "IntervalTier") {
-      const std::size_t n = r.count("the interval count", 4 * kMaxWords);
+      const std::size_t n = r.count("the interval count", kMaxTextGridIntervals);
       std::vector<Word> words;
       for (std::size_t i = 0; i < n; ++i) {
         const int line = r.line();
@@ -158,8 +169,8 @@ std::vector<Word> parse_textgrid(std::string_view bytes, const std::string& orig
         w.text = trim(r.string("interval text"));
         if (w.end < w.start)
           fail_input(origin, "line " + std::to_string(line) + ": interval " + std::to_string(i + 1) + " of tier " +
-                                 io::quoted(name) + " ends (" + std::to_string(w.end) + ") before it starts (" +
-                                 std::to_string(w.start) + ")");
+                                 io::quoted(name) + " ends (" + number_text(w.end) + ") before it starts (" +
+                                 number_text(w.start) + ")");
         if (!w.text.empty()) words.push_back(std::move(w));
         if (words.size() > kMaxWords) r.fail("more than " + std::to_string(kMaxWords) + " words");
       }
@@ -172,7 +183,7 @@ std::vector<Word> parse_textgrid(std::string_view bytes, const std::string& orig
       }
       have_first = true;
     } else if (cls == "TextTier") {
-      const std::size_t n = r.count("the point count", 4 * kMaxWords);
+      const std::size_t n = r.count("the point count", kMaxTextGridIntervals);
       for (std::size_t i = 0; i < n; ++i) {
         r.number("point time");
         r.string("point mark");

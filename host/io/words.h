@@ -13,6 +13,7 @@ namespace sigcl::io {
 
 constexpr std::size_t kMaxWords = 200000;          // ~20 hours of speech
 constexpr std::size_t kMaxTextGridTiers = 1000;
+constexpr std::size_t kMaxTextGridIntervals = 4 * kMaxWords;  // per tier: words, silences, phones
 constexpr std::size_t kMaxTextBytes = std::size_t(64) << 20;
 // Times written with limited precision may make touching words overlap by a rounding error.
 constexpr double kWordTimeTolerance = 1e-6;  // seconds
