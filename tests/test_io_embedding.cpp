@@ -35,5 +35,7 @@ TEST_CASE("embedding: wrong length, dtype, NaN or a missing file is refused nami
   check_input_error([&] { parse_global_embedding(serialize_npy(NpyArray::from_float64({4}, huge)), "big.npy", 4); },
                     {"big.npy", "finite"});
   check_input_error([] { parse_global_embedding("", "empty.npy", 4); }, {"empty.npy"});
+  const std::string good = serialize_npy(NpyArray::from_float32({4}, {1, 2, 3, 4}));
+  check_input_error([&] { parse_global_embedding(good.substr(0, good.size() - 3), "cut.npy", 4); }, {"cut.npy", "truncated"});
   check_input_error([] { load_global_embedding("/nonexistent/e.npy", 4); }, {"/nonexistent/e.npy", "No such file"});
 }

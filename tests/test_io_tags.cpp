@@ -52,6 +52,7 @@ TEST_CASE("tags: bad JSON tags are refused naming the file and the entry", "[io]
   check_input_error([] { parse_tags_json(R"({"gesture": "x", "time": 1})", "tags.json", 4); }, {"tags.json", "expected an array"});
   check_input_error([] { parse_tags_json(R"([{"gesture": "x", "time": 1},])", "tags.json", 4); }, {"tags.json", "invalid JSON"});
   check_input_error([] { parse_tags("", "tags.json", {}); }, {"tags.json", "empty"});
+  check_input_error([] { parse_tags(R"([{"gesture": "x", "wo)", "cut.json", {}); }, {"cut.json", "invalid JSON", "line 1"});
   check_input_error([] { load_tags("/nonexistent/tags.json", {}); }, {"/nonexistent/tags.json", "No such file"});
 }
 
