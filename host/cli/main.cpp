@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   sigcl::cli::add_selftest_command(app);
   sigcl::cli::add_ops_command(app);
   sigcl::cli::add_inspect_command(app);
+  sigcl::cli::add_gesture_mask_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
