@@ -9,7 +9,9 @@ namespace sigcl::ops {
 
 std::vector<OpCase> all_cases() {
   std::vector<OpCase> all;
-  for (auto list : {normalize_cases}) {
+  for (auto list : {normalize_cases, layernorm_cases, activation_cases, film_cases,
+                    token_row_cases, embedding_cases, gather_rows_cases, slices_cases,
+                    conv1d_cases, noise_cases, ddim_cases, handshake_cases, jmi_cases}) {
     auto cases = list();
     all.insert(all.end(), std::make_move_iterator(cases.begin()),
                std::make_move_iterator(cases.end()));

@@ -33,6 +33,19 @@ struct OpCase {
 // Every case of every op, in a stable order. Each op contributes its own list (cases_*.cpp).
 std::vector<OpCase> all_cases();
 std::vector<OpCase> normalize_cases();
+// The non-GEMM model and sampler ops (cases_layernorm.cpp … cases_jmi.cpp).
+std::vector<OpCase> layernorm_cases();
+std::vector<OpCase> activation_cases();
+std::vector<OpCase> film_cases();
+std::vector<OpCase> token_row_cases();
+std::vector<OpCase> embedding_cases();
+std::vector<OpCase> gather_rows_cases();
+std::vector<OpCase> slices_cases();
+std::vector<OpCase> conv1d_cases();
+std::vector<OpCase> noise_cases();
+std::vector<OpCase> ddim_cases();
+std::vector<OpCase> handshake_cases();
+std::vector<OpCase> jmi_cases();
 
 // Distinct op names in all_cases(), in order of first appearance.
 std::vector<std::string> op_names(const std::vector<OpCase>& cases);

@@ -1,15 +1,17 @@
 #include "host/ops/normalize.h"
 
+#include "host/ops/launch.h"
+
 namespace sigcl::ops {
 namespace {
 
 void launch_affine(cl::Context& ctx, const char* name, const cl::Buffer& in,
                    const cl::Buffer& mean, const cl::Buffer& std, const cl::Buffer& out,
                    int rows, int C) {
-  const int n = rows * C;
+  if (rows <= 0 || C <= 0) return;
   cl::Kernel& k = ctx.cached_kernel("normalize.cl", name);
-  k.args(n, C, in, mean, std, out);
-  ctx.launch(k, cl::Range(n), cl::Range(256));
+  k.args(rows, C, in, mean, std, out);
+  launch_cols_rows(ctx, k, C, rows);
 }
 
 }  // namespace

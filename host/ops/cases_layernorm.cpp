@@ -1,0 +1,77 @@
+// Harness cases for layernorm / add_layernorm: a float64 scalar reference per row.
+#include <cmath>
+
+#include "host/ops/case_support.h"
+#include "host/ops/layernorm.h"
+
+namespace sigcl::ops {
+namespace {
+
+std::vector<float> layernorm_reference(const std::vector<float>& x, const std::vector<float>* r,
+                                       const std::vector<float>& gamma,
+                                       const std::vector<float>& beta, int rows, int D) {
+  std::vector<float> out(x.size());
+  std::vector<double> v(D);
+  for (int i = 0; i < rows; ++i) {
+    double mean = 0, var = 0;
+    for (int c = 0; c < D; ++c) {
+      const std::size_t k = std::size_t(i) * D + c;
+      v[c] = double(x[k]) + (r ? double((*r)[k]) : 0.0);
+      mean += v[c];
+    }
+    mean /= D;
+    for (int c = 0; c < D; ++c) var += (v[c] - mean) * (v[c] - mean);
+    const double inv = 1.0 / std::sqrt(var / D + double(kLayerNormEps));
+    for (int c = 0; c < D; ++c)
+      out[std::size_t(i) * D + c] = float((v[c] - mean) * inv * gamma[c] + beta[c]);
+  }
+  return out;
+}
+
+// in_place: out is x's buffer (the post-LN layers overwrite their residual stream).
+OpCase make_case(bool add, int rows, int D, bool in_place) {
+  const std::string op = add ? "add_layernorm" : "layernorm";
+  const std::string shape = "rows=" + std::to_string(rows) + " D=" + std::to_string(D) +
+                            (in_place ? " in-place" : "");
+  const double bytes = ((add ? 3.0 : 2.0) * rows * D + 2.0 * D) * sizeof(float);
+  return prepared_case(op, shape, {{"rows", rows}, {"D", D}}, bytes, 0, [=](cl::Context& ctx) {
+    const std::size_t n = std::size_t(rows) * D;
+    // An offset mean per row checks the two-pass variance against cancellation.
+    auto x = random_floats(n, 21, 2.0f, 4.0f);
+    auto r = random_floats(n, 22, -1, 1);
+    auto gamma = random_floats(D, 23, 0.5f, 1.5f), beta = random_floats(D, 24, -0.5f, 0.5f);
+    auto bufs = device_buffers();
+    bufs->push_back(ctx.upload(x));
+    bufs->push_back(ctx.upload(r));
+    bufs->push_back(ctx.upload(gamma));
+    bufs->push_back(ctx.upload(beta));
+    bufs->push_back(in_place ? cl::Buffer() : ctx.alloc(n * sizeof(float)));
+    const int out = in_place ? 0 : 4;
+    PreparedCase p;
+    p.run = [&ctx, bufs, out, add, rows, D] {
+      auto& b = *bufs;
+      if (add)
+        add_layernorm(ctx, b[0], b[1], b[2], b[3], b[out], rows, D);
+      else
+        layernorm(ctx, b[0], b[2], b[3], b[out], rows, D);
+    };
+    p.check = [=, &ctx] {
+      const auto ref = layernorm_reference(x, add ? &r : nullptr, gamma, beta, rows, D);
+      return relative_check(ctx.download<float>((*bufs)[out], n), ref, 2e-6);
+    };
+    return p;
+  });
+}
+
+}  // namespace
+
+std::vector<OpCase> layernorm_cases() {
+  // 1576 = 8 windows × 197 rows (the paper's sequence buffer); 1579 and 197 are not multiples of
+  // the rows per group; D = 13 exercises the scalar tail after the float8 body.
+  return {make_case(false, 1, 512, false),    make_case(false, 1579, 512, false),
+          make_case(false, 197, 13, true),    make_case(false, 1576, 512, false),
+          make_case(true, 1, 512, true),      make_case(true, 1579, 512, true),
+          make_case(true, 197, 13, false),    make_case(true, 1576, 512, true)};
+}
+
+}  // namespace sigcl::ops

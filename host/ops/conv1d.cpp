@@ -1,0 +1,55 @@
+#include "host/ops/conv1d.h"
+
+#include "host/ops/launch.h"
+
+namespace sigcl::ops {
+namespace {
+
+constexpr int kTimesPerItem = 4;     // CONV_T in conv1d.cl
+constexpr int kChannelsPerItem = 8;  // float8 accumulators
+
+}  // namespace
+
+int Conv1dShape::out_length() const {
+  const int span = in_length + 2 * padding - kernel;
+  return span < 0 ? 0 : span / stride + 1;
+}
+
+void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight,
+            const cl::Buffer& bias, const cl::Buffer& y, const Conv1dShape& s, bool silu,
+            ConvLayout layout, int out_offset, int out_ld) {
+  const char* op = "conv1d";
+  require_positive(op, "batch", s.batch);
+  require_positive(op, "in_channels", s.in_channels);
+  require_positive(op, "in_length", s.in_length);
+  require_positive(op, "out_channels", s.out_channels);
+  require_positive(op, "kernel", s.kernel);
+  require_positive(op, "stride", s.stride);
+  require(s.padding >= 0, op, "padding must be ≥ 0");
+  const int Lout = s.out_length();
+  require(Lout > 0, op,
+          "input of length " + std::to_string(s.in_length) + " is shorter than the kernel (" +
+              std::to_string(s.kernel) + ", padding " + std::to_string(s.padding) + ")");
+  const bool time_major = layout == ConvLayout::TimeMajor;
+  if (!time_major || out_ld == 0) out_ld = s.out_channels;
+  if (!time_major) out_offset = 0;
+  require(out_ld >= s.out_channels && out_offset >= 0, op,
+          "out_ld must be ≥ out_channels and out_offset ≥ 0");
+  require_elements(op, "x", x, std::size_t(s.batch) * s.in_channels * s.in_length);
+  require_elements(op, "weight", weight, std::size_t(s.out_channels) * s.in_channels * s.kernel);
+  require_elements(op, "bias", bias, s.out_channels);
+  const std::size_t rows = std::size_t(s.batch) * Lout;
+  require_elements(op, "y", y,
+                   time_major ? out_offset + (rows - 1) * out_ld + s.out_channels
+                              : rows * s.out_channels);
+  cl::Kernel& k = ctx.cached_kernel("conv1d.cl", "conv1d_block");
+  k.args(s.in_channels, s.in_length, s.out_channels, s.kernel, s.stride, s.padding, Lout,
+         silu ? 1 : 0, time_major ? 1 : 0, out_offset, out_ld, x, weight, bias, y);
+  const std::size_t t_items = (Lout + kTimesPerItem - 1) / kTimesPerItem;
+  const std::size_t c_items = (s.out_channels + kChannelsPerItem - 1) / kChannelsPerItem;
+  // Each item is a register block with loops inside, which PoCL does not vectorise across
+  // items: small groups just batch items into one task.
+  ctx.launch(k, cl::Range(t_items, c_items, s.batch), cl::Range(8, 1, 1));
+}
+
+}  // namespace sigcl::ops

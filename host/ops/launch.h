@@ -1,0 +1,32 @@
+#pragma once
+// Launch shapes and argument checks shared by the non-GEMM ops.
+//
+// Dimension 0 of every launch here is the contiguous one (columns of a row, elements of a
+// window): PoCL vectorises its work-item loop along dimension 0, and GPUs coalesce along it.
+#include <cstddef>
+#include <string>
+
+#include "host/runtime/context.h"
+
+namespace sigcl::ops {
+
+// Local size along a contiguous dimension of n elements: 128, or for short rows the next power
+// of two ≥ n (at least 8). 128 × 1 measured fastest for row × column launches on PoCL (64 × 1
+// costs ~30% in per-group overhead, 256 × 1 wastes masked lanes on C = 337).
+std::size_t contiguous_local(std::size_t n);
+
+// A (cols, rows[, planes]) launch with local (contiguous_local(cols), 1, 1).
+void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, std::size_t rows,
+                      std::size_t planes = 1);
+// A 1-D launch over n elements with local 256.
+void launch_elements(cl::Context& ctx, const cl::Kernel& k, std::size_t n);
+
+// Argument checks: each throws InputError with one line naming the op, the field and what was
+// expected, before anything is enqueued.
+void require(bool ok, const char* op, const std::string& what);
+void require_positive(const char* op, const char* field, long value);
+// `buffer` holds at least `count` elements of `element_bytes` each (default: floats).
+void require_elements(const char* op, const char* field, const cl::Buffer& buffer,
+                      std::size_t count, std::size_t element_bytes = sizeof(float));
+
+}  // namespace sigcl::ops

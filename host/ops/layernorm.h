@@ -1,0 +1,20 @@
+#pragma once
+// LayerNorm of the post-LN encoder layers (torch.nn.LayerNorm over the last dimension).
+#include "host/runtime/context.h"
+
+namespace sigcl::ops {
+
+constexpr float kLayerNormEps = 1e-5f;
+
+// out[r, :] = (x[r, :] − mean) / sqrt(var + eps) · gamma + beta, over rows × D row-major with
+// the biased variance; gamma and beta are [D]. out may alias x.
+void layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& gamma,
+               const cl::Buffer& beta, const cl::Buffer& out, int rows, int D,
+               float eps = kLayerNormEps);
+
+// out = LN(x + r): the residual sum of a post-LN layer, fused. out may alias x (not r).
+void add_layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& r,
+                   const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out,
+                   int rows, int D, float eps = kLayerNormEps);
+
+}  // namespace sigcl::ops

@@ -1,0 +1,29 @@
+#include "host/ops/noise.h"
+
+#include "host/ops/launch.h"
+#include "host/ops/philox_host.h"
+
+namespace sigcl::ops {
+
+void require_noise_key(const char* op, const NoiseKey& key, int B) {
+  require(key.window_index && key.utterance_id, op,
+          "the noise key needs window_index and utterance_id device buffers");
+  require_elements(op, "window_index", *key.window_index, B, sizeof(cl_int));
+  require_elements(op, "utterance_id", *key.utterance_id, B, sizeof(cl_int));
+}
+
+void noise_normal(cl::Context& ctx, const NoiseKey& key, const cl::Buffer& out, int B, int n) {
+  const char* op = "noise_normal";
+  require(B >= 0 && n >= 0, op, "B and n must be ≥ 0");
+  if (B == 0 || n == 0) return;
+  require_noise_key(op, key, B);
+  require_elements(op, "out", out, std::size_t(B) * n);
+  const PhiloxKey k = philox_key(key.seed);
+  const cl_uint2 k2 = {{k[0], k[1]}};
+  cl::Kernel& kernel = ctx.cached_kernel("noise.cl", "noise_normal_windows");
+  kernel.args(n, key.stream, k2, *key.window_index, *key.utterance_id, out);
+  const std::size_t items = (std::size_t(n) + kNoiseElementsPerItem - 1) / kNoiseElementsPerItem;
+  ctx.launch(kernel, cl::Range(items, B), cl::Range(8, 1));
+}
+
+}  // namespace sigcl::ops
