@@ -24,6 +24,18 @@ OpCase prepared_case(std::string op, std::string shape, std::map<std::string, lo
 
 DeviceBuffers device_buffers() { return std::make_shared<std::vector<cl::Buffer>>(); }
 
+DeviceBuffers upload_all(cl::Context& ctx, std::initializer_list<const std::vector<float>*> host) {
+  auto bufs = device_buffers();
+  for (const auto* v : host) bufs->push_back(ctx.upload(*v));
+  return bufs;
+}
+
+int add_output(cl::Context& ctx, const DeviceBuffers& bufs, bool in_place, int alias,
+               std::size_t count) {
+  bufs->push_back(in_place ? cl::Buffer() : ctx.alloc(count * sizeof(float)));
+  return in_place ? alias : int(bufs->size()) - 1;
+}
+
 std::vector<int> random_ints(std::size_t n, unsigned seed, int lo, int hi) {
   std::mt19937 gen(seed);
   std::uniform_int_distribution<int> dist(lo, hi - 1);

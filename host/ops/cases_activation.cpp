@@ -17,10 +17,8 @@ OpCase make_case(bool is_gelu, int n, int offset) {
   return prepared_case(op, shape, {{"n", n}}, 2.0 * n * sizeof(float), 0, [=](cl::Context& ctx) {
     const std::size_t total = std::size_t(offset) + n;
     auto x = random_floats(total, 31, -8, 8);
-    auto bufs = device_buffers();
-    bufs->push_back(ctx.upload(x));
-    bufs->push_back(offset ? cl::Buffer() : ctx.alloc(total * sizeof(float)));
-    const int out = offset ? 0 : 1;
+    auto bufs = upload_all(ctx, {&x});
+    const int out = add_output(ctx, bufs, offset > 0, 0, total);
     PreparedCase p;
     p.run = [&ctx, bufs, out, is_gelu, n, offset] {
       auto& b = *bufs;

@@ -20,8 +20,7 @@ OpCase film_case(int B, int N, int dm, int dc) {
     const std::size_t R = std::size_t(B) * N, seq_n = std::size_t(B) * (N + 1) * D;
     auto h = random_floats(R * dm, 41), gb = random_floats(R * 2 * dm, 42);
     auto c = random_floats(R * dc, 43), pe = random_floats(std::size_t(N + 1) * D, 44);
-    auto bufs = device_buffers();
-    for (auto* v : {&h, &gb, &c, &pe}) bufs->push_back(ctx.upload(*v));
+    auto bufs = upload_all(ctx, {&h, &gb, &c, &pe});
     bufs->push_back(ctx.upload(std::vector<float>(seq_n, kSentinel)));
     PreparedCase p;
     p.run = [&ctx, bufs, B, N, dm, dc] {
@@ -54,8 +53,7 @@ OpCase token_case(int B, int N, int D, bool shared) {
     const std::size_t seq_n = std::size_t(B) * (N + 1) * D;
     auto temb = random_floats(std::size_t(shared ? 1 : B) * D, 51);
     auto gproj = random_floats(std::size_t(B) * D, 52), pe = random_floats(std::size_t(N + 1) * D, 53);
-    auto bufs = device_buffers();
-    for (auto* v : {&temb, &gproj, &pe}) bufs->push_back(ctx.upload(*v));
+    auto bufs = upload_all(ctx, {&temb, &gproj, &pe});
     bufs->push_back(ctx.upload(std::vector<float>(seq_n, kSentinel)));
     PreparedCase p;
     p.run = [&ctx, bufs, B, N, D, shared] {

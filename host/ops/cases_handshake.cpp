@@ -41,8 +41,7 @@ OpCase make_case(const std::vector<int>& windows_per_utterance, int W, int H, in
                        4.0 * P * H * C * sizeof(float), 0, [=](cl::Context& ctx) {
     const std::size_t total = std::size_t(B) * W * C;
     auto x = random_floats(total, 111, -2, 2);
-    auto bufs = device_buffers();
-    bufs->push_back(ctx.upload(x));
+    auto bufs = upload_all(ctx, {&x});
     bufs->push_back(ctx.upload(pairs.empty() ? std::vector<std::int32_t>{0} : pairs));
     PreparedCase p;
     p.run = [&ctx, bufs, P, B, W, H, C] { handshake(ctx, (*bufs)[0], (*bufs)[1], P, B, W, H, C); };

@@ -105,8 +105,7 @@ OpCase make_case(const Scenario& s) {
   return prepared_case("jmi_blend", shape, {{"B", s.B()}, {"W", s.W}, {"segments", plan.segment_count()}},
                        bytes, 0, [=](cl::Context& ctx) {
     auto x0 = random_floats(total, 211, -3, 3);
-    auto bufs = device_buffers();
-    bufs->push_back(ctx.upload(x0));
+    auto bufs = upload_all(ctx, {&x0});
     auto dplan = std::make_shared<JmiDevicePlan>(upload_jmi_plan(ctx, plan));
     PreparedCase p;
     p.run = [&ctx, bufs, dplan, l, C = s.C] { jmi_blend(ctx, *dplan, (*bufs)[0], l, C); };

@@ -40,13 +40,8 @@ OpCase make_case(bool add, int rows, int D, bool in_place) {
     auto x = random_floats(n, 21, 2.0f, 4.0f);
     auto r = random_floats(n, 22, -1, 1);
     auto gamma = random_floats(D, 23, 0.5f, 1.5f), beta = random_floats(D, 24, -0.5f, 0.5f);
-    auto bufs = device_buffers();
-    bufs->push_back(ctx.upload(x));
-    bufs->push_back(ctx.upload(r));
-    bufs->push_back(ctx.upload(gamma));
-    bufs->push_back(ctx.upload(beta));
-    bufs->push_back(in_place ? cl::Buffer() : ctx.alloc(n * sizeof(float)));
-    const int out = in_place ? 0 : 4;
+    auto bufs = upload_all(ctx, {&x, &r, &gamma, &beta});
+    const int out = add_output(ctx, bufs, in_place, 0, n);
     PreparedCase p;
     p.run = [&ctx, bufs, out, add, rows, D] {
       auto& b = *bufs;

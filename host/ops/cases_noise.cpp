@@ -80,8 +80,7 @@ OpCase ddim_case(int B, int W, int C, bool with_token, bool in_place, double eta
     auto bufs = key_buffers(ctx, B);
     bufs->push_back(ctx.upload(x_t));
     bufs->push_back(ctx.upload(x0));
-    bufs->push_back(in_place ? cl::Buffer() : ctx.alloc(total * sizeof(float)));
-    const int out = in_place ? 2 : 4;
+    const int out = add_output(ctx, bufs, in_place, 2, total);
     const DdimCoefficients co = ddim_coefficients(ab_t, ab_prev, eta);
     PreparedCase p;
     p.run = [&ctx, bufs, layout, out, co, B, W, C, stream] {

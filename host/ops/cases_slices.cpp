@@ -17,9 +17,8 @@ OpCase window_case(int B, int N, int C, bool strip) {
                        2.0 * B * N * C * sizeof(float), 0, [=](cl::Context& ctx) {
     const std::size_t src_n = std::size_t(src_l.rows(B)) * C, dst_n = std::size_t(dst_l.rows(B)) * C;
     auto src = random_floats(src_n, 71);
-    auto bufs = device_buffers();
-    bufs->push_back(ctx.upload(src));
-    bufs->push_back(ctx.upload(std::vector<float>(dst_n, kSentinel)));
+    const std::vector<float> dst(dst_n, kSentinel);
+    auto bufs = upload_all(ctx, {&src, &dst});
     PreparedCase p;
     p.run = [&ctx, bufs, src_l, dst_l, B, N, C] {
       auto& b = *bufs;
@@ -44,10 +43,8 @@ OpCase concat_case(int rows, int da, int ds) {
   return prepared_case("concat_cols", shape, {{"rows", rows}, {"da", da}, {"ds", ds}},
                        2.0 * rows * (da + ds) * sizeof(float), 0, [=](cl::Context& ctx) {
     auto a = random_floats(std::size_t(rows) * da, 72), s = random_floats(std::size_t(rows) * ds, 73);
-    auto bufs = device_buffers();
-    bufs->push_back(ctx.upload(a));
-    bufs->push_back(ctx.upload(s));
-    bufs->push_back(ctx.alloc(std::size_t(rows) * (da + ds) * sizeof(float)));
+    auto bufs = upload_all(ctx, {&a, &s});
+    add_output(ctx, bufs, false, 0, std::size_t(rows) * (da + ds));
     PreparedCase p;
     p.run = [&ctx, bufs, rows, da, ds] {
       auto& b = *bufs;

@@ -1,6 +1,7 @@
 #pragma once
 // Gaussian noise keyed as docs/sampling.md (Philox4x32-10 + Box-Muller), on the device.
 #include <cstdint>
+#include <vector>
 
 #include "host/runtime/context.h"
 
@@ -22,6 +23,11 @@ void noise_normal(cl::Context& ctx, const NoiseKey& key, const cl::Buffer& out, 
 
 // Elements per work-item of the noise kernels (16 Philox blocks), for callers sizing launches.
 constexpr int kNoiseElementsPerItem = 64;
+
+// Raw Philox4x32-10 outputs on the device, through the same vector code as the noise:
+// counters holds 4 words per counter; returns 4 words per counter. For the known-answer test.
+std::vector<std::uint32_t> philox_bits(cl::Context& ctx, const std::vector<std::uint32_t>& counters,
+                                       std::uint64_t seed);
 
 // Checks a NoiseKey for a batch of B windows (InputError naming `op` otherwise).
 void require_noise_key(const char* op, const NoiseKey& key, int B);
