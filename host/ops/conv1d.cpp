@@ -5,8 +5,8 @@
 namespace sigcl::ops {
 namespace {
 
-constexpr int kTimesPerItem = 4;     // CONV_T in conv1d.cl
-constexpr int kChannelsPerItem = 8;  // float8 accumulators
+constexpr int kTimesPerItem = 4;      // CONV_T in conv1d.cl
+constexpr int kChannelsPerItem = 16;  // float16 accumulators
 
 }  // namespace
 
@@ -42,11 +42,20 @@ void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight,
   require_elements(op, "y", y,
                    time_major ? out_offset + (rows - 1) * out_ld + s.out_channels
                               : rows * s.out_channels);
+  // Pack the weights tap-major with padded channels (a few hundred KiB at most, once per
+  // layer and generation). The scratch buffer may be released right after the launches: OpenCL
+  // keeps it alive until the enqueued kernels that use it have finished.
+  const std::size_t c_items = (s.out_channels + kChannelsPerItem - 1) / kChannelsPerItem;
+  const int cout16 = int(c_items) * kChannelsPerItem;
+  const int taps = s.in_channels * s.kernel;
+  cl::Buffer packed = ctx.alloc((std::size_t(taps) + 1) * cout16 * sizeof(float));
+  cl::Kernel& pack = ctx.cached_kernel("conv1d.cl", "conv1d_pack");
+  pack.args(s.out_channels, s.in_channels, s.kernel, cout16, weight, bias, packed);
+  launch_cols_rows(ctx, pack, cout16, std::size_t(taps) + 1);
   cl::Kernel& k = ctx.cached_kernel("conv1d.cl", "conv1d_block");
   k.args(s.in_channels, s.in_length, s.out_channels, s.kernel, s.stride, s.padding, Lout,
-         silu ? 1 : 0, time_major ? 1 : 0, out_offset, out_ld, x, weight, bias, y);
+         silu ? 1 : 0, time_major ? 1 : 0, out_offset, out_ld, cout16, x, packed, y);
   const std::size_t t_items = (Lout + kTimesPerItem - 1) / kTimesPerItem;
-  const std::size_t c_items = (s.out_channels + kChannelsPerItem - 1) / kChannelsPerItem;
   // Each item is a register block with loops inside, which PoCL does not vectorise across
   // items: small groups just batch items into one task.
   ctx.launch(k, cl::Range(t_items, c_items, s.batch), cl::Range(8, 1, 1));
