@@ -1,5 +1,6 @@
 // Harness cases for handshake: a scalar reference that finds consecutive windows by brute force
 // (independently of handshake_pairs) and blends them pair by pair.
+#include <algorithm>
 #include <cmath>
 
 #include "host/ops/case_support.h"
@@ -33,7 +34,12 @@ OpCase make_case(const std::vector<int>& windows_per_utterance, int W, int H, in
   const auto pairs = handshake_pairs(batch.utterance, batch.window);
   const int P = int(pairs.size() / 2);
   std::string utts;
-  for (int k : windows_per_utterance) utts += (utts.empty() ? "" : "+") + std::to_string(k);
+  const bool uniform = std::all_of(windows_per_utterance.begin(), windows_per_utterance.end(),
+                                   [&](int k) { return k == windows_per_utterance[0]; });
+  if (uniform && windows_per_utterance.size() > 2)
+    utts = std::to_string(windows_per_utterance.size()) + "x" + std::to_string(windows_per_utterance[0]);
+  else
+    for (int k : windows_per_utterance) utts += (utts.empty() ? "" : "+") + std::to_string(k);
   const std::string shape = "B=" + std::to_string(B) + " (" + utts + ") P=" + std::to_string(P) +
                             " W=" + std::to_string(W) + " H=" + std::to_string(H) +
                             " C=" + std::to_string(C);
@@ -77,7 +83,9 @@ std::vector<OpCase> handshake_cases() {
   // 8 windows of one utterance; 64 windows as 4 utterances of 16. W = 2H is the tightest fit.
   return {make_case({1, 3, 2}, 196, 30, 337), make_case({1, 1}, 196, 30, 337),
           make_case({2}, 10, 5, 7),           make_case({8}, 196, 30, 337),
-          make_case({16, 16, 16, 16}, 196, 30, 337)};
+          make_case({16, 16, 16, 16}, 196, 30, 337),
+          // DRAM-sized: the overlaps of 256 windows lie scattered over a 68 MB buffer.
+          make_case(std::vector<int>(16, 16), 196, 30, 337)};
 }
 
 }  // namespace sigcl::ops

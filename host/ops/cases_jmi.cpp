@@ -177,7 +177,8 @@ Scenario dense_scenario(int utterances, int windows) {
 
 std::vector<OpCase> jmi_cases() {
   return {make_case(edge_scenario(true)), make_case(edge_scenario(false)),
-          make_case(dense_scenario(1, 8)), make_case(dense_scenario(8, 8))};
+          make_case(dense_scenario(1, 8)), make_case(dense_scenario(8, 8)),
+          make_case(dense_scenario(32, 8))};  // DRAM-sized: 256 windows, 68 MB
 }
 
 }  // namespace sigcl::ops

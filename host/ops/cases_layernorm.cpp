@@ -63,7 +63,9 @@ OpCase make_case(bool add, int rows, int D, bool in_place) {
 std::vector<OpCase> layernorm_cases() {
   // 1576 = 8 windows × 197 rows (the paper's sequence buffer); 1579 and 197 are not multiples of
   // the rows per group; D = 45 exercises the scalar tail after the float16 body.
+  // 12608 rows = 64 windows × 197: the DRAM-sized case (2 × 26 MB).
   return {make_case(false, 1, 512, false),    make_case(false, 1579, 512, false),
+          make_case(false, 64 * 197, 512, false),
           make_case(false, 197, 45, true),    make_case(false, 1576, 512, false),
           make_case(true, 1, 512, true),      make_case(true, 1579, 512, true),
           make_case(true, 197, 45, false),    make_case(true, 1576, 512, true)};

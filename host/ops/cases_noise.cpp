@@ -110,8 +110,9 @@ OpCase ddim_case(int B, int W, int C, bool with_token, bool in_place, double eta
 
 std::vector<OpCase> noise_cases() {
   // W·C = 66052 leaves a partial group of 32 at each window's end; n = 7 is all partial.
+  // 256 windows (68 MB) is the DRAM-sized case: beyond what the caches hold.
   return {noise_case(1, 1, 7), noise_case(5, 196, 337), noise_case(8, 196, 337),
-          noise_case(64, 196, 337)};
+          noise_case(64, 196, 337), noise_case(256, 196, 337)};
 }
 
 std::vector<OpCase> ddim_cases() {
@@ -123,7 +124,9 @@ std::vector<OpCase> ddim_cases() {
           ddim_case(8, 196, 337, true, true, 0, 0.3, 0.5),
           ddim_case(64, 196, 337, true, true, 0, 0.3, 0.5),
           ddim_case(8, 196, 337, true, true, 1.0, 0.3, 0.5),
-          ddim_case(64, 196, 337, true, true, 1.0, 0.3, 0.5)};
+          ddim_case(64, 196, 337, true, true, 1.0, 0.3, 0.5),
+          // DRAM-sized: 3 × 68 MB of traffic.
+          ddim_case(256, 196, 337, true, true, 0, 0.3, 0.5)};
 }
 
 }  // namespace sigcl::ops

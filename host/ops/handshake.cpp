@@ -38,11 +38,13 @@ void handshake(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& pairs, i
   require(W >= 2 * H, op,
           "W = " + std::to_string(W) + " < 2H = " + std::to_string(2 * H) +
               ": a window's head and tail overlap");
+  require(long(H) * C < (1L << 22), op,
+          "H·C = " + std::to_string(long(H) * C) + ", expected < 4194304 (the kernel's frame index)");
   require_elements(op, "x", x, std::size_t(B) * W * C);
   require_elements(op, "pairs", pairs, std::size_t(P) * 2, sizeof(cl_int));
   cl::Kernel& k = ctx.cached_kernel("handshake.cl", "handshake_blend");
   k.args(P, W, H, C, pairs, x);
-  launch_cols_rows(ctx, k, C, H, P);
+  ctx.launch(k, cl::Range(std::size_t(H) * C, P), cl::Range(256, 1));
 }
 
 }  // namespace sigcl::ops

@@ -19,10 +19,6 @@ void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, s
     ctx.launch(k, cl::Range(cols, rows, planes), cl::Range(l, 1, 1));
 }
 
-void launch_elements(cl::Context& ctx, const cl::Kernel& k, std::size_t n) {
-  ctx.launch(k, cl::Range(n), cl::Range(256));
-}
-
 void require(bool ok, const char* op, const std::string& what) {
   if (!ok) throw InputError(std::string(op) + ": " + what);
 }

@@ -18,8 +18,6 @@ std::size_t contiguous_local(std::size_t n);
 // A (cols, rows[, planes]) launch with local (contiguous_local(cols), 1, 1).
 void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, std::size_t rows,
                       std::size_t planes = 1);
-// A 1-D launch over n elements with local 256.
-void launch_elements(cl::Context& ctx, const cl::Kernel& k, std::size_t n);
 
 // Argument checks: each throws InputError with one line naming the op, the field and what was
 // expected, before anything is enqueued.
