@@ -20,7 +20,9 @@ void film_concat(cl::Context& ctx, const cl::Buffer& h, const cl::Buffer& gamma_
   require_elements(op, "seq", seq, std::size_t(B) * (N + 1) * D);
   cl::Kernel& k = ctx.cached_kernel("film.cl", "film_concat_rows");
   k.args(int(rows), N, d_motion, d_cond, h, gamma_beta, c, pe, seq);
-  launch_cols_rows(ctx, k, D, rows);
+  // 16 columns per work-item: the motion part's chunks, then the condition's.
+  const std::size_t chunks = (d_motion + 15) / 16 + (d_cond + 15) / 16;
+  ctx.launch(k, cl::Range(chunks, rows), cl::Range(8, 1));
 }
 
 void token_row(cl::Context& ctx, const cl::Buffer& temb, int temb_stride, const cl::Buffer& gproj,

@@ -44,7 +44,8 @@ void handshake(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& pairs, i
   require_elements(op, "pairs", pairs, std::size_t(P) * 2, sizeof(cl_int));
   cl::Kernel& k = ctx.cached_kernel("handshake.cl", "handshake_blend");
   k.args(P, W, H, C, pairs, x);
-  ctx.launch(k, cl::Range(std::size_t(H) * C, P), cl::Range(256, 1));
+  // 16 elements per work-item; 8 items per group keeps PoCL's tasks coarse.
+  ctx.launch(k, cl::Range((std::size_t(H) * C + 15) / 16, P), cl::Range(8, 1));
 }
 
 }  // namespace sigcl::ops

@@ -1,0 +1,33 @@
+// Helpers for kernels that work on explicit float16 vectors (one AVX-512 register) per
+// work-item: a run of n floats that may end before the vector does.
+//
+// Why explicit vectors: PoCL vectorises its loop over work-items only while every address is
+// the work-item id plus something invariant. A base pointer that depends on a load (a pair
+// list, an id) is not hoisted out of that loop, so each lane's access becomes a gather or a
+// scatter (measured 3–4× slower than a copy of the same bytes). With one float16 per
+// work-item the base is loaded once and the accesses are plain vector loads and stores.
+
+// The first n ≤ 16 floats at p (the rest zero), or all 16 with one vload16 when n ≥ 16.
+inline __attribute__((always_inline)) float16 vec16_load(__global const float* p, int n) {
+  if (n >= 16) return vload16(0, p);
+  float a[16];
+  for (int k = 0; k < 16; ++k) a[k] = k < n ? p[k] : 0.0f;
+  return vload16(0, a);
+}
+
+// Stores the first n lanes of v at p (all 16 with one vstore16 when n ≥ 16).
+inline __attribute__((always_inline)) void vec16_store(float16 v, __global float* p, int n) {
+  if (n >= 16) {
+    vstore16(v, 0, p);
+    return;
+  }
+  float a[16];
+  vstore16(v, 0, a);
+  for (int k = 0; k < n; ++k) p[k] = a[k];
+}
+
+// (base, base + 1, …, base + 15) as floats (exact for base < 2^24).
+inline __attribute__((always_inline)) float16 vec16_iota(int base) {
+  return (float16)((float)base) +
+         (float16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+}
