@@ -52,11 +52,38 @@ TEST_CASE("the JMI plan crops tags to windows and orders them by s*", "[jmi]") {
   float lambda = 0;
   std::memcpy(&lambda, &plan.segments[3 * ops::kJmiSegmentInts + ops::kSegLambda], 4);
   CHECK(lambda == 0.5f);
+  CHECK(plan.runs == std::vector<std::int32_t>{96, 102});  // joint 16's six channels
+  CHECK(seg(3, ops::kSegRunBegin) == 0);
+  CHECK(seg(3, ops::kSegRunEnd) == 1);
   // tau over the whole clip: min(i+1, N−i)/(B_blend+1), clamped to 1.
   CHECK(plan.tau[0] == Approx(1.0 / 11));
   CHECK(plan.tau[10] == 1.0f);
   CHECK(plan.tau[39] == Approx(1.0 / 11));
   CHECK(plan.tau[40 + 2] == Approx(3.0 / 11));
+}
+
+TEST_CASE("a JMI mask becomes maximal runs of active channels", "[jmi]") {
+  const int J = motion::kJoints;
+  ops::JmiPlanBuilder b(1, 196);
+  std::vector<float> right(J, 0.0f), none(J, 0.0f);
+  for (int j : {14, 17, 40, 41, 54}) right[j] = 1;
+  for (int j = 42; j < 54; ++j) right[j] = 1;
+  CHECK(b.add_mask(right) == 0);
+  CHECK(b.add_mask(none) == 1);
+  CHECK(b.add_mask(std::vector<float>(J, 1.0f)) == 2);
+  const int clip = b.add_clip(std::vector<float>(6 * J, 0.0f), 1, 10);
+  for (int m = 0; m < 3; ++m) b.add_tag(0, 0, 10, 0, 1, clip, m, 0.65f);
+  const auto plan = b.build();
+  // Joints 40–54 merge into one run; the empty mask has none; all joints are one run.
+  CHECK(plan.runs == std::vector<std::int32_t>{84, 90, 102, 108, 240, 330, 0, 330});
+  std::vector<std::int32_t> ranges;
+  for (int s = 0; s < plan.segment_count(); ++s)
+    for (int f : {ops::kSegRunBegin, ops::kSegRunEnd})
+      ranges.push_back(plan.segments[s * ops::kJmiSegmentInts + f]);
+  CHECK(ranges == std::vector<std::int32_t>{0, 3, 3, 3, 3, 4});
+  std::vector<float> half(J, 0.0f);
+  half[3] = 0.5f;
+  CHECK_THROWS_AS(b.add_mask(half), InputError);
 }
 
 TEST_CASE("the JMI plan refuses inconsistent tags", "[jmi]") {

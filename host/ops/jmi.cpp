@@ -21,7 +21,7 @@ cl::Buffer upload_nonempty(cl::Context& ctx, const std::vector<T>& v) {
 }  // namespace
 
 JmiPlanBuilder::JmiPlanBuilder(int batch, int window, int joints)
-    : batch_(batch), window_(window), joints_(joints) {
+    : batch_(batch), window_(window), joints_(joints), mask_runs_{0} {
   require_positive(kBuilder, "batch", batch);
   require_positive(kBuilder, "window", window);
   require_positive(kBuilder, "joints", joints);
@@ -48,9 +48,17 @@ int JmiPlanBuilder::add_mask(const std::vector<float>& mask) {
   require(mask.size() == std::size_t(joints_), kBuilder,
           "mask holds " + std::to_string(mask.size()) + " values, expected J = " +
               std::to_string(joints_));
-  for (float m : mask) require(m >= 0.0f && m <= 1.0f, kBuilder, "mask values must be in [0, 1]");
-  masks_.insert(masks_.end(), mask.begin(), mask.end());
-  return int(masks_.size() / joints_) - 1;
+  for (float m : mask) require(m == 0.0f || m == 1.0f, kBuilder, "mask values must be 0 or 1");
+  for (int j = 0; j < joints_; ++j) {
+    if (mask[j] == 0.0f) continue;
+    const bool extends = int(runs_.size()) > 2 * mask_runs_.back() && runs_.back() == 6 * j;
+    if (extends)
+      runs_.back() = 6 * (j + 1);
+    else
+      runs_.insert(runs_.end(), {6 * j, 6 * (j + 1)});
+  }
+  mask_runs_.push_back(int(runs_.size() / 2));
+  return int(mask_runs_.size()) - 2;
 }
 
 void JmiPlanBuilder::add_tag(int batch_index, int window_start, int utterance_frames, int s_star,
@@ -59,7 +67,7 @@ void JmiPlanBuilder::add_tag(int batch_index, int window_start, int utterance_fr
           "batch index " + std::to_string(batch_index) + " outside [0, " + std::to_string(batch_) + ")");
   require(clip >= 0 && clip < int(clip_frames_.size()), kBuilder,
           "clip " + std::to_string(clip) + " was not added");
-  require(mask >= 0 && mask < int(masks_.size() / joints_), kBuilder,
+  require(mask >= 0 && mask + 1 < int(mask_runs_.size()), kBuilder,
           "mask " + std::to_string(mask) + " was not added");
   require(e_star - s_star == clip_frames_[clip], kBuilder,
           "tag [" + std::to_string(s_star) + ", " + std::to_string(e_star) + ") does not span its clip's " +
@@ -75,9 +83,9 @@ void JmiPlanBuilder::add_tag(int batch_index, int window_start, int utterance_fr
   p.record[kSegClipFrame] = start - s_star;
   p.record[kSegClipRow] = clip_rows_[clip];
   p.record[kSegTauOffset] = clip_rows_[clip];
-  p.record[kSegMaskOffset] = mask * joints_;
+  p.record[kSegRunBegin] = mask_runs_[mask];
+  p.record[kSegRunEnd] = mask_runs_[mask + 1];
   std::memcpy(&p.record[kSegLambda], &lambda, sizeof(float));
-  p.record[kSegPad] = 0;
   pending_.push_back(p);
 }
 
@@ -90,9 +98,9 @@ JmiPlan JmiPlanBuilder::build() const {
   plan.batch = batch_;
   plan.window = window_;
   plan.joints = joints_;
+  plan.runs = runs_;
   plan.clips = clips_;
   plan.tau = tau_;
-  plan.masks = masks_;
   plan.window_segments.assign(batch_ + 1, 0);
   for (const auto& p : order) {
     ++plan.window_segments[p.batch_index + 1];
@@ -112,9 +120,9 @@ JmiDevicePlan upload_jmi_plan(cl::Context& ctx, const JmiPlan& plan) {
   d.segment_count = plan.segment_count();
   d.window_segments = ctx.upload(plan.window_segments);
   d.segments = upload_nonempty(ctx, plan.segments);
+  d.runs = upload_nonempty(ctx, plan.runs);
   d.clips = upload_nonempty(ctx, plan.clips);
   d.tau = upload_nonempty(ctx, plan.tau);
-  d.masks = upload_nonempty(ctx, plan.masks);
   return d;
 }
 
@@ -127,8 +135,8 @@ void jmi_blend(cl::Context& ctx, const JmiDevicePlan& plan, const cl::Buffer& x0
   require_layout(op, "x0_hat", x0_layout, plan.window);
   require_elements(op, "x0_hat", x0_hat, std::size_t(x0_layout.rows(plan.batch)) * C);
   cl::Kernel& k = ctx.cached_kernel("jmi.cl", "jmi_blend_frames");
-  k.args(plan.batch, plan.window, C, plan.joints, plan.window_segments, plan.segments, plan.clips,
-         plan.tau, plan.masks, x0_hat, x0_layout.rows_per_window, x0_layout.row_offset);
+  k.args(plan.batch, plan.window, C, plan.joints, plan.window_segments, plan.segments, plan.runs,
+         plan.clips, plan.tau, x0_hat, x0_layout.rows_per_window, x0_layout.row_offset);
   ctx.launch(k, cl::Range(plan.window, plan.batch), cl::Range(32, 1));
 }
 

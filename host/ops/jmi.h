@@ -21,9 +21,9 @@ enum JmiSegmentField {
   kSegClipFrame,       // clip frame of ls (T_w + ls − s*)
   kSegClipRow,         // row of the clip's frame 0 in `clips`
   kSegTauOffset,       // index of the clip's tau[0] in `tau`
-  kSegMaskOffset,      // index of the mask's joint 0 in `masks`
+  kSegRunBegin,        // the mask's active-channel runs: [run begin, run end) of `runs`
+  kSegRunEnd,
   kSegLambda,          // λ_inj, as the bits of a float
-  kSegPad,
   kJmiSegmentInts
 };
 
@@ -34,9 +34,9 @@ struct JmiPlan {
   int joints = motion::kJoints;
   std::vector<std::int32_t> window_segments;  // [B+1] CSR over segments, per window in order
   std::vector<std::int32_t> segments;         // [S, kJmiSegmentInts]
+  std::vector<std::int32_t> runs;             // [R, 2]: active channels [c0, c1) per mask
   std::vector<float> clips;                   // [Σ N_m, 6J] normalised rot6d
   std::vector<float> tau;                     // [Σ N_m], tau of each clip frame
-  std::vector<float> masks;                   // [M, J] 0/1
   int segment_count() const { return int(segments.size() / kJmiSegmentInts); }
 };
 
@@ -47,7 +47,7 @@ class JmiPlanBuilder {
   // A clip G_norm [frames, 6J] (row-major, normalised) with its profile
   // tau[i] = clamp(min(i+1, frames−i)/(b_blend+1), 0, 1). Returns its index.
   int add_clip(const std::vector<float>& g_norm, int frames, int b_blend);
-  // A per-joint mask [J] of 0/1 (fractions scale Φ). Returns its index.
+  // A per-joint mask [J] of 0/1, kept as runs of active channels. Returns its index.
   int add_mask(const std::vector<float>& mask);
   // One tag, placed at clip frames [s_star, e_star) of an utterance of `utterance_frames`
   // frames (e_star − s_star must be the clip's length), applied to the window at batch index
@@ -65,15 +65,17 @@ class JmiPlanBuilder {
     std::int32_t record[kJmiSegmentInts];
   };
   int batch_, window_, joints_;
-  std::vector<float> clips_, tau_, masks_;
+  std::vector<float> clips_, tau_;
+  std::vector<std::int32_t> runs_;
   std::vector<int> clip_rows_, clip_frames_;  // per clip: first row, length
+  std::vector<int> mask_runs_;                // per mask: its first run; one more at the end
   std::vector<Pending> pending_;
 };
 
 // A plan on the device; buffers are never empty (OpenCL refuses size 0), counts say what is used.
 struct JmiDevicePlan {
   int batch = 0, window = 0, joints = motion::kJoints, segment_count = 0;
-  cl::Buffer window_segments, segments, clips, tau, masks;
+  cl::Buffer window_segments, segments, runs, clips, tau;
 };
 JmiDevicePlan upload_jmi_plan(cl::Context& ctx, const JmiPlan& plan);
 
