@@ -18,16 +18,20 @@ typedef struct {
   uint16 x, y, z, w;  // the four words of 16 counters (or outputs), lane j = block j
 } philox16_t;
 
-// One round; the 32×32→64 products as ulong multiplies, which vectorise (mul_hi measured 2×
-// slower).
+// One round. The 32×32→64 products are vpmuludq on the even and the odd 32-bit lanes (each
+// viewed as a 64-bit lane) recombined with 64-bit masks and shifts: 20% faster than widening
+// uint16 to ulong16 (whose packing shuffles saturate one port), and 2.5× faster than mul_hi.
 inline __attribute__((always_inline)) philox16_t philox16_round(philox16_t c, uint k0, uint k1) {
-  const ulong16 p0 = convert_ulong16(c.x) * (ulong)PHILOX_M0;
-  const ulong16 p1 = convert_ulong16(c.z) * (ulong)PHILOX_M1;
+  const ulong8 lo32 = (ulong8)(0xffffffffUL);
+  const ulong8 p0e = (as_ulong8(c.x) & lo32) * (ulong)PHILOX_M0;
+  const ulong8 p0o = (as_ulong8(c.x) >> 32) * (ulong)PHILOX_M0;
+  const ulong8 p1e = (as_ulong8(c.z) & lo32) * (ulong)PHILOX_M1;
+  const ulong8 p1o = (as_ulong8(c.z) >> 32) * (ulong)PHILOX_M1;
   philox16_t o;
-  o.x = convert_uint16(p1 >> 32) ^ c.y ^ k0;
-  o.y = convert_uint16(p1);
-  o.z = convert_uint16(p0 >> 32) ^ c.w ^ k1;
-  o.w = convert_uint16(p0);
+  o.x = as_uint16((p1e >> 32) | (p1o & ~lo32)) ^ c.y ^ k0;  // hi(M1 · c.z)
+  o.y = as_uint16((p1e & lo32) | (p1o << 32));               // lo(M1 · c.z)
+  o.z = as_uint16((p0e >> 32) | (p0o & ~lo32)) ^ c.w ^ k1;  // hi(M0 · c.x)
+  o.w = as_uint16((p0e & lo32) | (p0o << 32));               // lo(M0 · c.x)
   return o;
 }
 
@@ -60,25 +64,26 @@ inline __attribute__((always_inline)) float16 philox16_atanh2(float16 s) {
   return fma(s * z, p, 2.0f * s);
 }
 
-// −2 ln u. For u ≤ 3/4 (k < 3·2^22) u is m·2^e with m ∈ [√½, √2) and ln m = 2·atanh((m−1)/(m+1));
-// u is exact when k < 2^23 and within 2^-25 (relative 4e-8) up to 3/4, harmless there. Near 1,
-// ln u = 2·atanh(−v/(2−v)) with v = 1 − u = (2^24 − 1 − k + 0.5)·2^-24, exact. ln 2 is split in
-// two so e·ln2_hi is exact. About 1 ulp.
+// −2 ln u. For u < 3/4 (k < 3·2^22) u is m·2^e with m ∈ [√½, √2) and ln u = e·ln 2 +
+// 2·atanh((m−1)/(m+1)); u is exact when k < 2^23 and within 2^-25 (relative 4e-8) up to 3/4,
+// harmless there. Near 1, ln u = 2·atanh(−v/(2−v)) with v = 1 − u = (2^24 − 1 − k + ½)·2^-24,
+// exact. Both cases share one division and one series (the operands are selected first).
+// ln 2 is split in two so e·ln2_hi is exact. About 1 ulp.
 inline __attribute__((always_inline)) float16 philox16_neg2log(uint16 x) {
   const uint16 k = x >> 8;
+  const int16 near1 = convert_int16(k >= 0xc00000u);
   const float16 u = (convert_float16(k) + 0.5f) * 0x1.0p-24f;
   const int16 bits = as_int16(u);
   int16 e = ((bits >> 23) & 0xff) - 127;
   float16 m = as_float16((bits & 0x007fffff) | 0x3f800000);  // [1, 2)
-  const int16 big = m > 0x1.6a09e6p+0f;                     // m > √2
+  const int16 big = m > 0x1.6a09e6p+0f;                      // m > √2
   m = select(m, m * 0.5f, big);
-  e = e - big;  // a true vector comparison is −1
+  e = select(e - big, (int16)(0), near1);  // a true vector comparison is −1
   const float16 f = m - 1.0f;  // exact (Sterbenz)
-  const float16 ln_far = fma(convert_float16(e), 0x1.62e400p-1f,
-                            fma(convert_float16(e), 0x1.7f7d1cp-20f, philox16_atanh2(f / (f + 2.0f))));
   const float16 v = (convert_float16(0xffffffu - k) + 0.5f) * 0x1.0p-24f;
-  const float16 ln_near = philox16_atanh2(-v / (2.0f - v));
-  return -2.0f * select(ln_far, ln_near, convert_int16(k >= 0xc00000u));
+  const float16 s = select(f, -v, near1) / select(f + 2.0f, 2.0f - v, near1);
+  const float16 ef = convert_float16(e);
+  return -2.0f * fma(ef, 0x1.62e400p-1f, fma(ef, 0x1.7f7d1cp-20f, philox16_atanh2(s)));
 }
 
 // sin(2πu) and cos(2πu) = sin/cos(πa), a = 2u = K·2^-24 with K = 2k + 1 (odd, so no ties),
