@@ -75,8 +75,10 @@ OpCase token_case(int B, int N, int D, bool shared) {
 }  // namespace
 
 std::vector<OpCase> film_cases() {
-  // The paper sizes (dm 384, dc 128) at 8 windows; B·N = 1 and an odd split of widths.
-  return {film_case(1, 1, 384, 128), film_case(3, 197, 5, 3), film_case(8, 196, 384, 128)};
+  // The paper sizes (dm 384, dc 128) at 8 windows; B·N = 1 and 197; widths that are not
+  // multiples of the 16-column chunks.
+  return {film_case(1, 1, 384, 128), film_case(1, 197, 384, 128), film_case(3, 197, 5, 3),
+          film_case(8, 196, 384, 128)};
 }
 
 std::vector<OpCase> token_row_cases() {

@@ -51,7 +51,8 @@ void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight,
   cl::Buffer packed = ctx.alloc((std::size_t(taps) + 1) * cout16 * sizeof(float));
   cl::Kernel& pack = ctx.cached_kernel("conv1d.cl", "conv1d_pack");
   pack.args(s.out_channels, s.in_channels, s.kernel, cout16, weight, bias, packed);
-  launch_cols_rows(ctx, pack, cout16, std::size_t(taps) + 1);
+  // A fixed local size (16 divides cout16): one PoCL compile serves every layer.
+  ctx.launch(pack, cl::Range(cout16, std::size_t(taps) + 1), cl::Range(16, 1));
   cl::Kernel& k = ctx.cached_kernel("conv1d.cl", "conv1d_block");
   k.args(s.in_channels, s.in_length, s.out_channels, s.kernel, s.stride, s.padding, Lout,
          silu ? 1 : 0, time_major ? 1 : 0, out_offset, out_ld, cout16, x, packed, y);
