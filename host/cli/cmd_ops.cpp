@@ -63,6 +63,11 @@ void run_perf(const OpsOptions& o) {
     const double gflops = c.flops / t.median_seconds * 1e-9;
     const double gbps = c.bytes / t.median_seconds * 1e-9;
     const double fraction = c.flops > 0 ? gflops / peak.gflops : gbps / peak.gbps;
+    // Memory-bound ops are also timed against a copy of their own byte count, right after
+    // them: on a shared machine the DRAM probe above drifts with the load.
+    const bool memory_bound = c.flops <= 0 && c.bytes > 0;
+    const double copy_s = memory_bound ? ops::time_copy_of(ctx, c.bytes, o.min_seconds) : 0;
+    const double of_copy = memory_bound ? copy_s / t.median_seconds : 0;
     if (o.json) {
       nlohmann::json r = {{"op", c.op},           {"shape", c.shape},
                           {"seconds", t.median_seconds}, {"min_seconds", t.min_seconds},
@@ -70,14 +75,19 @@ void run_perf(const OpsOptions& o) {
                           {"gflops", gflops},     {"gbps", gbps},
                           {"peak_gflops", peak.gflops}, {"peak_gbps", peak.gbps},
                           {"fraction_of_peak", fraction}};
+      if (memory_bound) {
+        r["same_bytes_copy_seconds"] = copy_s;
+        r["fraction_of_same_bytes_copy"] = of_copy;
+      }
       for (const auto& [k, v] : c.dims) r[k] = v;
       records.push_back(r);
     } else if (c.flops > 0) {
       std::printf("%-14s %-44s %10.3f ms %8.1f GFLOP/s %5.1f%% of peak\n", c.op.c_str(),
                   c.shape.c_str(), t.median_seconds * 1e3, gflops, 100 * fraction);
     } else {
-      std::printf("%-14s %-44s %10.3f ms %8.1f GB/s    %5.1f%% of copy\n", c.op.c_str(),
-                  c.shape.c_str(), t.median_seconds * 1e3, gbps, 100 * fraction);
+      std::printf("%-14s %-44s %10.3f ms %8.1f GB/s    %5.1f%% of copy  %5.1f%% of same-bytes copy\n",
+                  c.op.c_str(), c.shape.c_str(), t.median_seconds * 1e3, gbps, 100 * fraction,
+                  100 * of_copy);
     }
   }
   if (o.json) std::cout << records.dump(2) << "\n";

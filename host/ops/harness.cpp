@@ -77,6 +77,32 @@ PerfSample time_runs(cl::Context& ctx, const std::function<void()>& run, double 
   return p;
 }
 
+namespace {
+
+// dst = src over n16 float16 elements, each work-item streaming a contiguous chunk.
+double time_peak_copy(cl::Context& ctx, int n16, double min_total_seconds, int min_repeats) {
+  const bool cpu = ctx.device().is_cpu();
+  const std::size_t bytes = std::size_t(n16) * 16 * sizeof(float);
+  cl::Buffer src = ctx.alloc(bytes), dst = ctx.alloc(bytes);
+  ctx.fill_zero(src);
+  const int chunk = cpu ? std::max(1, n16 / int(ctx.device().compute_units * 16)) : 1;
+  const std::size_t global = (n16 + chunk - 1) / chunk;
+  const std::size_t local = cpu ? 1 : 256;
+  cl::Kernel& k = ctx.cached_kernel("peak.cl", "peak_copy");
+  auto run = [&] {
+    k.args(n16, chunk, src, dst);
+    ctx.launch(k, cl::Range(global), cl::Range(local));
+  };
+  return time_runs(ctx, run, min_total_seconds, min_repeats).median_seconds;
+}
+
+}  // namespace
+
+double time_copy_of(cl::Context& ctx, double bytes, double min_total_seconds) {
+  const int n16 = std::max(1, int(bytes / 2 / (16 * sizeof(float))));
+  return time_peak_copy(ctx, n16, min_total_seconds, 5);
+}
+
 Peak measure_peak(cl::Context& ctx) {
   const auto& dev = ctx.device();
   const bool cpu = dev.is_cpu();
@@ -105,19 +131,8 @@ Peak measure_peak(cl::Context& ctx) {
   }
   {
     const int n16 = 1 << 20;  // 64 MiB per buffer: far beyond caches
-    const std::size_t bytes = std::size_t(n16) * 16 * sizeof(float);
-    cl::Buffer src = ctx.alloc(bytes), dst = ctx.alloc(bytes);
-    ctx.fill_zero(src);
-    const int chunk = cpu ? n16 / int(dev.compute_units * 16) : 1;
-    const std::size_t global = (n16 + chunk - 1) / chunk;
-    const std::size_t local = cpu ? 1 : 256;
-    cl::Kernel& k = ctx.cached_kernel("peak.cl", "peak_copy");
-    auto run = [&] {
-      k.args(n16, chunk, src, dst);
-      ctx.launch(k, cl::Range(global), cl::Range(local));
-    };
-    const double s = time_runs(ctx, run, 0.2, 5).median_seconds;
-    peak.gbps = 2.0 * double(bytes) / s * 1e-9;
+    const double s = time_peak_copy(ctx, n16, 0.2, 5);
+    peak.gbps = 2.0 * double(n16) * 16 * sizeof(float) / s * 1e-9;
   }
   return peak;
 }

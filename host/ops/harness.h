@@ -64,6 +64,11 @@ struct Peak {
 };
 Peak measure_peak(cl::Context& ctx);
 
+// Median seconds of the peak copy kernel moving `bytes` in total (bytes/2 read, bytes/2
+// written): what a memory-bound op's own footprint gets from caches and DRAM at that moment.
+// On a shared machine it is the steadier yardstick, timed next to the op.
+double time_copy_of(cl::Context& ctx, double bytes, double min_total_seconds = 0.3);
+
 struct PerfSample {
   double median_seconds = 0;
   double min_seconds = 0;
