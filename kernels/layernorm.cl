@@ -3,8 +3,8 @@
 //
 // One work-item per row, explicit float16 over the row (13% faster than float8 on PoCL/AVX-512)
 // and three passes (sum, centred sum of squares, write): the row (2 KiB at d_model = 512) stays
-// in L1, and the two-pass variance keeps full precision where the row mean is large. Local memory and barriers are slow on PoCL,
-// which is why there is no work-group reduction.
+// in L1, and the two-pass variance keeps full precision where the row mean is large. Local
+// memory and barriers are slow on PoCL, which is why there is no work-group reduction.
 
 inline float ln_hsum16(float16 v) {
   const float8 t = v.lo + v.hi;

@@ -55,7 +55,8 @@ TEST_CASE("device Philox4x32-10 matches the Random123 known answers", "[noise]")
   for (const auto& k : kKats) {
     // 21 copies: a full group of 16 lanes and a partial one, every lane checked.
     std::vector<std::uint32_t> counters;
-    for (int i = 0; i < 21; ++i) counters.insert(counters.end(), k.counter.begin(), k.counter.end());
+    for (int i = 0; i < 21; ++i)
+      counters.insert(counters.end(), k.counter.begin(), k.counter.end());
     const auto got = ops::philox_bits(test::context(), counters, seed_of(k.key));
     for (int i = 0; i < 21; ++i)
       CHECK(ops::PhiloxCounter{got[4 * i], got[4 * i + 1], got[4 * i + 2], got[4 * i + 3]} ==

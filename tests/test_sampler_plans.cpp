@@ -93,7 +93,7 @@ TEST_CASE("the JMI plan refuses inconsistent tags", "[jmi]") {
   const int mask = b.add_mask(std::vector<float>(J, 1.0f));
   CHECK_THROWS_AS(b.add_clip(std::vector<float>(7, 0.0f), 10, 10), InputError);
   CHECK_THROWS_AS(b.add_mask(std::vector<float>(3, 1.0f)), InputError);
-  CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 9, clip, mask, 0.65f), InputError);  // not 10 frames
+  CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 9, clip, mask, 0.65f), InputError);   // not 10 frames
   CHECK_THROWS_AS(b.add_tag(2, 0, 100, 0, 10, clip, mask, 0.65f), InputError);  // no window 2
   CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 10, clip + 1, mask, 0.65f), InputError);
   CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 10, clip, mask, 1.5f), InputError);

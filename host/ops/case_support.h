@@ -20,8 +20,7 @@ struct PreparedCase {
 
 // An OpCase whose test runs prepare → run → check and whose perf times `run`.
 OpCase prepared_case(std::string op, std::string shape, std::map<std::string, long> dims,
-                     double bytes, double flops,
-                     std::function<PreparedCase(cl::Context&)> prepare);
+                     double bytes, double flops, std::function<PreparedCase(cl::Context&)> prepare);
 
 // Device buffers kept alive by the closures that use them.
 using DeviceBuffers = std::shared_ptr<std::vector<cl::Buffer>>;

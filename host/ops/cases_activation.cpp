@@ -13,7 +13,8 @@ double silu_ref(double x) { return x / (1.0 + std::exp(-x)); }
 // offset > 0 runs in place on a slice of a larger buffer (x and y the same, equal offsets).
 OpCase make_case(bool is_gelu, int n, int offset) {
   const std::string op = is_gelu ? "gelu" : "silu";
-  const std::string shape = "n=" + std::to_string(n) + (offset ? " in-place offset=" + std::to_string(offset) : "");
+  const std::string shape =
+      "n=" + std::to_string(n) + (offset ? " in-place offset=" + std::to_string(offset) : "");
   return prepared_case(op, shape, {{"n", n}}, 2.0 * n * sizeof(float), 0, [=](cl::Context& ctx) {
     const std::size_t total = std::size_t(offset) + n;
     auto x = random_floats(total, 31, -8, 8);
@@ -49,9 +50,9 @@ OpCase make_case(bool is_gelu, int n, int offset) {
 
 std::vector<OpCase> activation_cases() {
   // 1576 × 1024: the FFN hidden activations of 8 windows; odd sizes exercise the bounds guard.
-  return {make_case(true, 1, 0),          make_case(true, 1579 * 1024 + 3, 0),
-          make_case(true, 197, 5),        make_case(true, 1576 * 1024, 0),
-          make_case(false, 1, 0),         make_case(false, 1579 * 64 + 3, 7),
+  return {make_case(true, 1, 0),           make_case(true, 1579 * 1024 + 3, 0),
+          make_case(true, 197, 5),         make_case(true, 1576 * 1024, 0),
+          make_case(false, 1, 0),          make_case(false, 1579 * 64 + 3, 7),
           make_case(false, 1576 * 1024, 0)};
 }
 

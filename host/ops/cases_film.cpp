@@ -15,61 +15,64 @@ OpCase film_case(int B, int N, int dm, int dc) {
                             " dm=" + std::to_string(dm) + " dc=" + std::to_string(dc);
   const double rows = double(B) * N;
   const double bytes = (rows * (3.0 * dm + dc + D) + (N + 1.0) * D) * sizeof(float);
-  return prepared_case("film_concat", shape, {{"B", B}, {"N", N}, {"dm", dm}, {"dc", dc}}, bytes,
-                       0, [=](cl::Context& ctx) {
-    const std::size_t R = std::size_t(B) * N, seq_n = std::size_t(B) * (N + 1) * D;
-    auto h = random_floats(R * dm, 41), gb = random_floats(R * 2 * dm, 42);
-    auto c = random_floats(R * dc, 43), pe = random_floats(std::size_t(N + 1) * D, 44);
-    auto bufs = upload_all(ctx, {&h, &gb, &c, &pe});
-    bufs->push_back(ctx.upload(std::vector<float>(seq_n, kSentinel)));
-    PreparedCase p;
-    p.run = [&ctx, bufs, B, N, dm, dc] {
-      auto& b = *bufs;
-      film_concat(ctx, b[0], b[1], b[2], b[3], b[4], B, N, dm, dc);
-    };
-    p.check = [=, &ctx] {
-      std::vector<float> ref(seq_n, kSentinel);
-      for (int b = 0; b < B; ++b)
-        for (int n = 0; n < N; ++n) {
-          const std::size_t r = std::size_t(b) * N + n;
-          float* out = &ref[(std::size_t(b) * (N + 1) + 1 + n) * D];
-          const float* pr = &pe[std::size_t(1 + n) * D];
-          for (int j = 0; j < dm; ++j)
-            out[j] = h[r * dm + j] * (1.0f + gb[r * 2 * dm + j]) + gb[r * 2 * dm + dm + j] + pr[j];
-          for (int j = 0; j < dc; ++j) out[dm + j] = c[r * dc + j] + pr[dm + j];
-        }
-      return relative_check(ctx.download<float>((*bufs)[4], seq_n), ref, 1e-6);
-    };
-    return p;
-  });
+  return prepared_case(
+      "film_concat", shape, {{"B", B}, {"N", N}, {"dm", dm}, {"dc", dc}}, bytes, 0,
+      [=](cl::Context& ctx) {
+        const std::size_t R = std::size_t(B) * N, seq_n = std::size_t(B) * (N + 1) * D;
+        auto h = random_floats(R * dm, 41), gb = random_floats(R * 2 * dm, 42);
+        auto c = random_floats(R * dc, 43), pe = random_floats(std::size_t(N + 1) * D, 44);
+        auto bufs = upload_all(ctx, {&h, &gb, &c, &pe});
+        bufs->push_back(ctx.upload(std::vector<float>(seq_n, kSentinel)));
+        PreparedCase p;
+        p.run = [&ctx, bufs, B, N, dm, dc] {
+          auto& b = *bufs;
+          film_concat(ctx, b[0], b[1], b[2], b[3], b[4], B, N, dm, dc);
+        };
+        p.check = [=, &ctx] {
+          std::vector<float> ref(seq_n, kSentinel);
+          for (int b = 0; b < B; ++b)
+            for (int n = 0; n < N; ++n) {
+              const std::size_t r = std::size_t(b) * N + n;
+              float* out = &ref[(std::size_t(b) * (N + 1) + 1 + n) * D];
+              const float* pr = &pe[std::size_t(1 + n) * D];
+              for (int j = 0; j < dm; ++j)
+                out[j] =
+                    h[r * dm + j] * (1.0f + gb[r * 2 * dm + j]) + gb[r * 2 * dm + dm + j] + pr[j];
+              for (int j = 0; j < dc; ++j) out[dm + j] = c[r * dc + j] + pr[dm + j];
+            }
+          return relative_check(ctx.download<float>((*bufs)[4], seq_n), ref, 1e-6);
+        };
+        return p;
+      });
 }
 
 OpCase token_case(int B, int N, int D, bool shared) {
-  const std::string shape = "B=" + std::to_string(B) + " N=" + std::to_string(N) + " D=" +
-                            std::to_string(D) + (shared ? " shared-temb" : "");
+  const std::string shape = "B=" + std::to_string(B) + " N=" + std::to_string(N) +
+                            " D=" + std::to_string(D) + (shared ? " shared-temb" : "");
   const double bytes = ((shared ? 1.0 : B) * D + 2.0 * B * D + D) * sizeof(float);
-  return prepared_case("token_row", shape, {{"B", B}, {"N", N}, {"D", D}}, bytes, 0,
-                       [=](cl::Context& ctx) {
-    const std::size_t seq_n = std::size_t(B) * (N + 1) * D;
-    auto temb = random_floats(std::size_t(shared ? 1 : B) * D, 51);
-    auto gproj = random_floats(std::size_t(B) * D, 52), pe = random_floats(std::size_t(N + 1) * D, 53);
-    auto bufs = upload_all(ctx, {&temb, &gproj, &pe});
-    bufs->push_back(ctx.upload(std::vector<float>(seq_n, kSentinel)));
-    PreparedCase p;
-    p.run = [&ctx, bufs, B, N, D, shared] {
-      auto& b = *bufs;
-      token_row(ctx, b[0], shared ? 0 : 1, b[1], b[2], b[3], B, N, D);
-    };
-    p.check = [=, &ctx] {
-      std::vector<float> ref(seq_n, kSentinel);
-      for (int b = 0; b < B; ++b)
-        for (int j = 0; j < D; ++j)
-          ref[std::size_t(b) * (N + 1) * D + j] =
-              temb[std::size_t(shared ? 0 : b) * D + j] + gproj[std::size_t(b) * D + j] + pe[j];
-      return relative_check(ctx.download<float>((*bufs)[3], seq_n), ref, 1e-6);
-    };
-    return p;
-  });
+  return prepared_case(
+      "token_row", shape, {{"B", B}, {"N", N}, {"D", D}}, bytes, 0, [=](cl::Context& ctx) {
+        const std::size_t seq_n = std::size_t(B) * (N + 1) * D;
+        auto temb = random_floats(std::size_t(shared ? 1 : B) * D, 51);
+        auto gproj = random_floats(std::size_t(B) * D, 52),
+             pe = random_floats(std::size_t(N + 1) * D, 53);
+        auto bufs = upload_all(ctx, {&temb, &gproj, &pe});
+        bufs->push_back(ctx.upload(std::vector<float>(seq_n, kSentinel)));
+        PreparedCase p;
+        p.run = [&ctx, bufs, B, N, D, shared] {
+          auto& b = *bufs;
+          token_row(ctx, b[0], shared ? 0 : 1, b[1], b[2], b[3], B, N, D);
+        };
+        p.check = [=, &ctx] {
+          std::vector<float> ref(seq_n, kSentinel);
+          for (int b = 0; b < B; ++b)
+            for (int j = 0; j < D; ++j)
+              ref[std::size_t(b) * (N + 1) * D + j] =
+                  temb[std::size_t(shared ? 0 : b) * D + j] + gproj[std::size_t(b) * D + j] + pe[j];
+          return relative_check(ctx.download<float>((*bufs)[3], seq_n), ref, 1e-6);
+        };
+        return p;
+      });
 }
 
 }  // namespace

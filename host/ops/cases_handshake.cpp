@@ -37,43 +37,48 @@ OpCase make_case(const std::vector<int>& windows_per_utterance, int W, int H, in
   const bool uniform = std::all_of(windows_per_utterance.begin(), windows_per_utterance.end(),
                                    [&](int k) { return k == windows_per_utterance[0]; });
   if (uniform && windows_per_utterance.size() > 2)
-    utts = std::to_string(windows_per_utterance.size()) + "x" + std::to_string(windows_per_utterance[0]);
+    utts = std::to_string(windows_per_utterance.size()) + "x" +
+           std::to_string(windows_per_utterance[0]);
   else
     for (int k : windows_per_utterance) utts += (utts.empty() ? "" : "+") + std::to_string(k);
   const std::string shape = "B=" + std::to_string(B) + " (" + utts + ") P=" + std::to_string(P) +
                             " W=" + std::to_string(W) + " H=" + std::to_string(H) +
                             " C=" + std::to_string(C);
-  return prepared_case("handshake", shape, {{"B", B}, {"P", P}, {"W", W}, {"H", H}, {"C", C}},
-                       4.0 * P * H * C * sizeof(float), 0, [=](cl::Context& ctx) {
-    const std::size_t total = std::size_t(B) * W * C;
-    auto x = random_floats(total, 111, -2, 2);
-    auto bufs = upload_all(ctx, {&x});
-    bufs->push_back(ctx.upload(pairs.empty() ? std::vector<std::int32_t>{0} : pairs));
-    PreparedCase p;
-    p.run = [&ctx, bufs, P, B, W, H, C] { handshake(ctx, (*bufs)[0], (*bufs)[1], P, B, W, H, C); };
-    p.check = [=, &ctx] {
-      std::vector<float> ref = x;
-      int found = 0;
-      for (int a = 0; a < B; ++a)
-        for (int b = 0; b < B; ++b) {
-          if (batch.utterance[a] != batch.utterance[b] || batch.window[b] != batch.window[a] + 1)
-            continue;
-          ++found;
-          for (int i = 0; i < H; ++i) {
-            const double w = double(i) / H;
-            for (int c = 0; c < C; ++c) {
-              float& tail = ref[(std::size_t(a) * W + W - H + i) * C + c];
-              float& head = ref[(std::size_t(b) * W + i) * C + c];
-              const float blend = float((1.0 - w) * tail + w * head);
-              tail = head = blend;
+  return prepared_case(
+      "handshake", shape, {{"B", B}, {"P", P}, {"W", W}, {"H", H}, {"C", C}},
+      4.0 * P * H * C * sizeof(float), 0, [=](cl::Context& ctx) {
+        const std::size_t total = std::size_t(B) * W * C;
+        auto x = random_floats(total, 111, -2, 2);
+        auto bufs = upload_all(ctx, {&x});
+        bufs->push_back(ctx.upload(pairs.empty() ? std::vector<std::int32_t>{0} : pairs));
+        PreparedCase p;
+        p.run = [&ctx, bufs, P, B, W, H, C] {
+          handshake(ctx, (*bufs)[0], (*bufs)[1], P, B, W, H, C);
+        };
+        p.check = [=, &ctx] {
+          std::vector<float> ref = x;
+          int found = 0;
+          for (int a = 0; a < B; ++a)
+            for (int b = 0; b < B; ++b) {
+              if (batch.utterance[a] != batch.utterance[b] ||
+                  batch.window[b] != batch.window[a] + 1)
+                continue;
+              ++found;
+              for (int i = 0; i < H; ++i) {
+                const double w = double(i) / H;
+                for (int c = 0; c < C; ++c) {
+                  float& tail = ref[(std::size_t(a) * W + W - H + i) * C + c];
+                  float& head = ref[(std::size_t(b) * W + i) * C + c];
+                  const float blend = float((1.0 - w) * tail + w * head);
+                  tail = head = blend;
+                }
+              }
             }
-          }
-        }
-      if (found != P) return OpCheck{INFINITY, 1e-6, "pairs found by brute force != P"};
-      return relative_check(ctx.download<float>((*bufs)[0], total), ref, 1e-6);
-    };
-    return p;
-  });
+          if (found != P) return OpCheck{INFINITY, 1e-6, "pairs found by brute force != P"};
+          return relative_check(ctx.download<float>((*bufs)[0], total), ref, 1e-6);
+        };
+        return p;
+      });
 }
 
 }  // namespace
@@ -82,7 +87,7 @@ std::vector<OpCase> handshake_cases() {
   // Utterances of 1, 3 and 2 windows in one batch; a batch of single windows (no pair);
   // 8 windows of one utterance; 64 windows as 4 utterances of 16. W = 2H is the tightest fit.
   return {make_case({1, 3, 2}, 196, 30, 337), make_case({1, 1}, 196, 30, 337),
-          make_case({2}, 10, 5, 7),           make_case({8}, 196, 30, 337),
+          make_case({2}, 10, 5, 7), make_case({8}, 196, 30, 337),
           make_case({16, 16, 16, 16}, 196, 30, 337),
           // DRAM-sized: the overlaps of 256 windows lie scattered over a 68 MB buffer.
           make_case(std::vector<int>(16, 16), 196, 30, 337)};

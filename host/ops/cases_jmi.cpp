@@ -23,7 +23,7 @@ struct Scenario {
   std::string name;
   int W = 196, H = 30, C = motion::kFeatures;
   bool with_token = true;
-  std::vector<int> utterance_frames;          // L per utterance
+  std::vector<int> utterance_frames;            // L per utterance
   std::vector<int> window_utterance, window_k;  // per batch entry
   std::vector<int> clip_frames;
   std::vector<std::vector<int>> mask_joints;
@@ -75,7 +75,8 @@ void jmi_reference(const Scenario& s, std::vector<float>& x0, std::vector<char>&
         const int gf = T + f;  // global frame
         if (gf < t.s_star || gf >= t.s_star + N || gf >= L) continue;
         const int i = gf - t.s_star;
-        const float tau = float(std::clamp(double(std::min(i + 1, N - i)) / (kBlend + 1), 0.0, 1.0));
+        const float tau =
+            float(std::clamp(double(std::min(i + 1, N - i)) / (kBlend + 1), 0.0, 1.0));
         const float phi = t.lambda * tau;
         for (int c = 0; c < kRot; ++c) {
           if (m[c / 6] == 0.0f) continue;
@@ -100,35 +101,36 @@ OpCase make_case(const Scenario& s) {
   const double edited_count = double(std::count(edited.begin(), edited.end(), 1));
   const double bytes = (2.0 * edited_count + clip_reads) * sizeof(float);
   const JmiPlan plan = build_plan(s);
-  const std::string shape = s.name + " B=" + std::to_string(s.B()) + " segments=" +
-                            std::to_string(plan.segment_count());
-  return prepared_case("jmi_blend", shape, {{"B", s.B()}, {"W", s.W}, {"segments", plan.segment_count()}},
-                       bytes, 0, [=](cl::Context& ctx) {
-    auto x0 = random_floats(total, 211, -3, 3);
-    auto bufs = upload_all(ctx, {&x0});
-    auto dplan = std::make_shared<JmiDevicePlan>(upload_jmi_plan(ctx, plan));
-    PreparedCase p;
-    p.run = [&ctx, bufs, dplan, l, C = s.C] { jmi_blend(ctx, *dplan, (*bufs)[0], l, C); };
-    p.check = [=, &ctx] {
-      const auto got = ctx.download<float>((*bufs)[0], total);
-      std::vector<float> ref = x0;
-      std::vector<char> mark(total, 0);
-      double reads = 0;
-      jmi_reference(s, ref, mark, reads);
-      std::vector<float> g, r;
-      for (std::size_t k = 0; k < total; ++k) {
-        if (mark[k]) {
-          g.push_back(got[k]);
-          r.push_back(ref[k]);
-        } else if (std::memcmp(&got[k], &x0[k], sizeof(float)) != 0) {
-          return OpCheck{INFINITY, 1e-6, "an element outside the edits changed"};
-        }
-      }
-      if (g.empty()) return OpCheck{INFINITY, 1e-6, "the case edits nothing"};
-      return relative_check(g, r, 1e-6);
-    };
-    return p;
-  });
+  const std::string shape =
+      s.name + " B=" + std::to_string(s.B()) + " segments=" + std::to_string(plan.segment_count());
+  return prepared_case(
+      "jmi_blend", shape, {{"B", s.B()}, {"W", s.W}, {"segments", plan.segment_count()}}, bytes, 0,
+      [=](cl::Context& ctx) {
+        auto x0 = random_floats(total, 211, -3, 3);
+        auto bufs = upload_all(ctx, {&x0});
+        auto dplan = std::make_shared<JmiDevicePlan>(upload_jmi_plan(ctx, plan));
+        PreparedCase p;
+        p.run = [&ctx, bufs, dplan, l, C = s.C] { jmi_blend(ctx, *dplan, (*bufs)[0], l, C); };
+        p.check = [=, &ctx] {
+          const auto got = ctx.download<float>((*bufs)[0], total);
+          std::vector<float> ref = x0;
+          std::vector<char> mark(total, 0);
+          double reads = 0;
+          jmi_reference(s, ref, mark, reads);
+          std::vector<float> g, r;
+          for (std::size_t k = 0; k < total; ++k) {
+            if (mark[k]) {
+              g.push_back(got[k]);
+              r.push_back(ref[k]);
+            } else if (std::memcmp(&got[k], &x0[k], sizeof(float)) != 0) {
+              return OpCheck{INFINITY, 1e-6, "an element outside the edits changed"};
+            }
+          }
+          if (g.empty()) return OpCheck{INFINITY, 1e-6, "the case edits nothing"};
+          return relative_check(g, r, 1e-6);
+        };
+        return p;
+      });
 }
 
 // Utterance 0 (450 frames) in windows 0–2, utterance 1 (100 frames) in window 0, utterance 2
@@ -145,8 +147,11 @@ Scenario edge_scenario(bool with_token) {
   s.window_k = {0, 2, 0, 0, 1};
   s.clip_frames = {40, 30, 20, 31};
   s.mask_joints = {{16, 18, 20, 13}, {13, 16, 18, 20, 22, 9}, {0, 1, 2, 3, 16, 54}};
-  s.tags = {{0, 170, 1, 1, 0.65f}, {0, 150, 0, 0, 0.65f}, {0, 150, 3, 2, 0.8f},
-            {1, -5, 2, 0, 1.0f},   {0, 440, 1, 1, 0.3f}};
+  s.tags = {{0, 170, 1, 1, 0.65f},
+            {0, 150, 0, 0, 0.65f},
+            {0, 150, 3, 2, 0.8f},
+            {1, -5, 2, 0, 1.0f},
+            {0, 440, 1, 1, 0.3f}};
   return s;
 }
 

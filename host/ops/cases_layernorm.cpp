@@ -31,8 +31,8 @@ std::vector<float> layernorm_reference(const std::vector<float>& x, const std::v
 // in_place: out is x's buffer (the post-LN layers overwrite their residual stream).
 OpCase make_case(bool add, int rows, int D, bool in_place) {
   const std::string op = add ? "add_layernorm" : "layernorm";
-  const std::string shape = "rows=" + std::to_string(rows) + " D=" + std::to_string(D) +
-                            (in_place ? " in-place" : "");
+  const std::string shape =
+      "rows=" + std::to_string(rows) + " D=" + std::to_string(D) + (in_place ? " in-place" : "");
   const double bytes = ((add ? 3.0 : 2.0) * rows * D + 2.0 * D) * sizeof(float);
   return prepared_case(op, shape, {{"rows", rows}, {"D", D}}, bytes, 0, [=](cl::Context& ctx) {
     const std::size_t n = std::size_t(rows) * D;
@@ -64,11 +64,11 @@ std::vector<OpCase> layernorm_cases() {
   // 1576 = 8 windows × 197 rows (the paper's sequence buffer); 1579 and 197 are not multiples of
   // the rows per group; D = 45 exercises the scalar tail after the float16 body.
   // 12608 rows = 64 windows × 197: the DRAM-sized case (2 × 26 MB).
-  return {make_case(false, 1, 512, false),    make_case(false, 1579, 512, false),
-          make_case(false, 64 * 197, 512, false),
-          make_case(false, 197, 45, true),    make_case(false, 1576, 512, false),
-          make_case(true, 1, 512, true),      make_case(true, 1579, 512, true),
-          make_case(true, 197, 45, false),    make_case(true, 1576, 512, true)};
+  return {make_case(false, 1, 512, false),        make_case(false, 1579, 512, false),
+          make_case(false, 64 * 197, 512, false), make_case(false, 197, 45, true),
+          make_case(false, 1576, 512, false),     make_case(true, 1, 512, true),
+          make_case(true, 1579, 512, true),       make_case(true, 197, 45, false),
+          make_case(true, 1576, 512, true)};
 }
 
 }  // namespace sigcl::ops

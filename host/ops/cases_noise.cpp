@@ -48,19 +48,20 @@ DeviceBuffers key_buffers(cl::Context& ctx, int B) {
 
 OpCase noise_case(int B, int W, int C) {
   const int n = W * C;
-  return prepared_case("noise_normal", motion_shape(B, W, C), {{"B", B}, {"W", W}, {"C", C}},
-                       double(B) * n * sizeof(float), 0, [=](cl::Context& ctx) {
-    auto bufs = key_buffers(ctx, B);
-    bufs->push_back(ctx.alloc(std::size_t(B) * n * sizeof(float)));
-    PreparedCase p;
-    p.run = [&ctx, bufs, B, n] { noise_normal(ctx, case_key(bufs, 0), (*bufs)[2], B, n); };
-    p.check = [=, &ctx] {
-      // fp32 against float64: measured 4.8e-7 (1 ulp of the largest |z| ≈ 5), margin 4×.
-      return absolute_check(ctx.download<float>((*bufs)[2], std::size_t(B) * n),
-                            host_noise(B, n, 0), 2e-6);
-    };
-    return p;
-  });
+  return prepared_case(
+      "noise_normal", motion_shape(B, W, C), {{"B", B}, {"W", W}, {"C", C}},
+      double(B) * n * sizeof(float), 0, [=](cl::Context& ctx) {
+        auto bufs = key_buffers(ctx, B);
+        bufs->push_back(ctx.alloc(std::size_t(B) * n * sizeof(float)));
+        PreparedCase p;
+        p.run = [&ctx, bufs, B, n] { noise_normal(ctx, case_key(bufs, 0), (*bufs)[2], B, n); };
+        p.check = [=, &ctx] {
+          // fp32 against float64: measured 4.8e-7 (1 ulp of the largest |z| ≈ 5), margin 4×.
+          return absolute_check(ctx.download<float>((*bufs)[2], std::size_t(B) * n),
+                                host_noise(B, n, 0), 2e-6);
+        };
+        return p;
+      });
 }
 
 // x0_layout with_token: x0_hat read from a [B, W+1, C] buffer with token rows (as motion_out
@@ -73,37 +74,40 @@ OpCase ddim_case(int B, int W, int C, bool with_token, bool in_place, double eta
                             (in_place ? " in-place" : "") + (eta > 0 ? " eta=1" : "") +
                             (ab_prev == 1.0 ? " last" : "");
   const std::uint32_t stream = 3;
-  return prepared_case("ddim_step", shape, {{"B", B}, {"W", W}, {"C", C}},
-                       3.0 * B * n * sizeof(float), 0, [=](cl::Context& ctx) {
-    const std::size_t total = std::size_t(B) * n, x0_n = std::size_t(layout.rows(B)) * C;
-    auto x_t = random_floats(total, 101, -3, 3), x0 = random_floats(x0_n, 102, -2, 2);
-    auto bufs = key_buffers(ctx, B);
-    bufs->push_back(ctx.upload(x_t));
-    bufs->push_back(ctx.upload(x0));
-    const int out = add_output(ctx, bufs, in_place, 2, total);
-    const DdimCoefficients co = ddim_coefficients(ab_t, ab_prev, eta);
-    PreparedCase p;
-    p.run = [&ctx, bufs, layout, out, co, B, W, C, stream] {
-      auto& b = *bufs;
-      const NoiseKey key = case_key(bufs, stream);
-      ddim_step(ctx, b[2], b[3], layout, b[out], B, W, C, co, co.sigma > 0 ? &key : nullptr);
-    };
-    p.check = [=, &ctx] {
-      const auto z = co.sigma > 0 ? host_noise(B, n, stream) : std::vector<float>(total, 0.0f);
-      std::vector<float> ref(total);
-      for (int b = 0; b < B; ++b)
-        for (int e = 0; e < n; ++e) {
-          const std::size_t i = std::size_t(b) * n + e;
-          const double xt = x_t[i];
-          const double x0h = x0[(std::size_t(b) * layout.rows_per_window + layout.row_offset) * C + e];
-          const double eps = (xt / std::sqrt(ab_t) - x0h) / std::sqrt(1.0 / ab_t - 1.0);
-          ref[i] = float(std::sqrt(ab_prev) * x0h +
-                         std::sqrt(1.0 - ab_prev - co.sigma * co.sigma) * eps + co.sigma * z[i]);
-        }
-      return relative_check(ctx.download<float>((*bufs)[out], total), ref, 1e-6);
-    };
-    return p;
-  });
+  return prepared_case(
+      "ddim_step", shape, {{"B", B}, {"W", W}, {"C", C}}, 3.0 * B * n * sizeof(float), 0,
+      [=](cl::Context& ctx) {
+        const std::size_t total = std::size_t(B) * n, x0_n = std::size_t(layout.rows(B)) * C;
+        auto x_t = random_floats(total, 101, -3, 3), x0 = random_floats(x0_n, 102, -2, 2);
+        auto bufs = key_buffers(ctx, B);
+        bufs->push_back(ctx.upload(x_t));
+        bufs->push_back(ctx.upload(x0));
+        const int out = add_output(ctx, bufs, in_place, 2, total);
+        const DdimCoefficients co = ddim_coefficients(ab_t, ab_prev, eta);
+        PreparedCase p;
+        p.run = [&ctx, bufs, layout, out, co, B, W, C, stream] {
+          auto& b = *bufs;
+          const NoiseKey key = case_key(bufs, stream);
+          ddim_step(ctx, b[2], b[3], layout, b[out], B, W, C, co, co.sigma > 0 ? &key : nullptr);
+        };
+        p.check = [=, &ctx] {
+          const auto z = co.sigma > 0 ? host_noise(B, n, stream) : std::vector<float>(total, 0.0f);
+          std::vector<float> ref(total);
+          for (int b = 0; b < B; ++b)
+            for (int e = 0; e < n; ++e) {
+              const std::size_t i = std::size_t(b) * n + e;
+              const double xt = x_t[i];
+              const double x0h =
+                  x0[(std::size_t(b) * layout.rows_per_window + layout.row_offset) * C + e];
+              const double eps = (xt / std::sqrt(ab_t) - x0h) / std::sqrt(1.0 / ab_t - 1.0);
+              ref[i] =
+                  float(std::sqrt(ab_prev) * x0h +
+                        std::sqrt(1.0 - ab_prev - co.sigma * co.sigma) * eps + co.sigma * z[i]);
+            }
+          return relative_check(ctx.download<float>((*bufs)[out], total), ref, 1e-6);
+        };
+        return p;
+      });
 }
 
 }  // namespace

@@ -15,9 +15,9 @@ int Conv1dShape::out_length() const {
   return span < 0 ? 0 : span / stride + 1;
 }
 
-void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight,
-            const cl::Buffer& bias, const cl::Buffer& y, const Conv1dShape& s, bool silu,
-            ConvLayout layout, int out_offset, int out_ld) {
+void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight, const cl::Buffer& bias,
+            const cl::Buffer& y, const Conv1dShape& s, bool silu, ConvLayout layout, int out_offset,
+            int out_ld) {
   const char* op = "conv1d";
   require_positive(op, "batch", s.batch);
   require_positive(op, "in_channels", s.in_channels);
@@ -39,9 +39,9 @@ void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight,
   require_elements(op, "weight", weight, std::size_t(s.out_channels) * s.in_channels * s.kernel);
   require_elements(op, "bias", bias, s.out_channels);
   const std::size_t rows = std::size_t(s.batch) * Lout;
-  require_elements(op, "y", y,
-                   time_major ? out_offset + (rows - 1) * out_ld + s.out_channels
-                              : rows * s.out_channels);
+  require_elements(
+      op, "y", y,
+      time_major ? out_offset + (rows - 1) * out_ld + s.out_channels : rows * s.out_channels);
   // Pack the weights tap-major with padded channels (a few hundred KiB at most, once per
   // layer and generation). The scratch buffer may be released right after the launches: OpenCL
   // keeps it alive until the enqueued kernels that use it have finished.

@@ -24,8 +24,8 @@ enum class ConvLayout {
 
 // y = conv1d(x, weight) + bias, then SiLU when `silu`. x [B, Cin, Lin] channels-first,
 // weight [Cout, Cin, K] as torch stores it, bias [Cout]. For TimeMajor, out_ld = 0 means Cout.
-void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight,
-            const cl::Buffer& bias, const cl::Buffer& y, const Conv1dShape& shape, bool silu,
+void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight, const cl::Buffer& bias,
+            const cl::Buffer& y, const Conv1dShape& shape, bool silu,
             ConvLayout layout = ConvLayout::ChannelsFirst, int out_offset = 0, int out_ld = 0);
 
 }  // namespace sigcl::ops

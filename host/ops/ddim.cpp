@@ -1,5 +1,6 @@
 #include "host/ops/ddim.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "host/ops/launch.h"
@@ -9,7 +10,8 @@ namespace sigcl::ops {
 
 DdimCoefficients ddim_coefficients(double ab_t, double ab_prev, double eta) {
   const char* op = "ddim_coefficients";
-  require(ab_t > 0 && ab_t < 1, op, "alpha_bar_t = " + std::to_string(ab_t) + ", expected in (0, 1)");
+  require(ab_t > 0 && ab_t < 1, op,
+          "alpha_bar_t = " + std::to_string(ab_t) + ", expected in (0, 1)");
   require(ab_prev > 0 && ab_prev <= 1, op,
           "alpha_bar_prev = " + std::to_string(ab_prev) + ", expected in (0, 1]");
   require(eta >= 0, op, "eta = " + std::to_string(eta) + ", expected ≥ 0");
@@ -38,8 +40,7 @@ void ddim_step(cl::Context& ctx, const cl::Buffer& x_t, const cl::Buffer& x0_hat
   const float c_x0 = float(co.c_x0), c_xt = float(co.c_xt), sigma = float(co.sigma);
   if (sigma == 0.0f) {
     cl::Kernel& k = ctx.cached_kernel("ddim.cl", "ddim_step_plain");
-    k.args(n, C, c_x0, c_xt, x_t, x0_hat, x0_layout.rows_per_window, x0_layout.row_offset,
-           x_prev);
+    k.args(n, C, c_x0, c_xt, x_t, x0_hat, x0_layout.rows_per_window, x0_layout.row_offset, x_prev);
     ctx.launch(k, cl::Range(n, B), cl::Range(256, 1));
     return;
   }

@@ -11,7 +11,8 @@ void gather_rows(cl::Context& ctx, const cl::Buffer& table, int V, int D, const 
   require_positive(op, "D", D);
   if (out_ld == 0) out_ld = D;
   require(n >= 0 && ids_offset >= 0 && out_offset >= 0, op, "n and offsets must be ≥ 0");
-  require(out_ld >= D, op, "out_ld = " + std::to_string(out_ld) + ", expected ≥ D = " + std::to_string(D));
+  require(out_ld >= D, op,
+          "out_ld = " + std::to_string(out_ld) + ", expected ≥ D = " + std::to_string(D));
   require_elements(op, "table", table, std::size_t(V) * D);
   require_elements(op, "ids", ids, std::size_t(ids_offset) + n, sizeof(cl_int));
   if (n == 0) return;

@@ -15,7 +15,8 @@ std::vector<std::int32_t> handshake_pairs(const std::vector<int>& utterance_of,
   std::map<std::pair<int, int>, int> batch_of;
   for (std::size_t b = 0; b < window_of.size(); ++b) {
     require(window_of[b] >= 0, op, "window index " + std::to_string(window_of[b]) + " < 0");
-    const bool fresh = batch_of.emplace(std::make_pair(utterance_of[b], window_of[b]), int(b)).second;
+    const bool fresh =
+        batch_of.emplace(std::make_pair(utterance_of[b], window_of[b]), int(b)).second;
     require(fresh, op,
             "utterance " + std::to_string(utterance_of[b]) + " window " +
                 std::to_string(window_of[b]) + " appears twice in the batch");
@@ -30,16 +31,17 @@ std::vector<std::int32_t> handshake_pairs(const std::vector<int>& utterance_of,
   return pairs;
 }
 
-void handshake(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& pairs, int P, int B,
-               int W, int H, int C) {
+void handshake(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& pairs, int P, int B, int W,
+               int H, int C) {
   const char* op = "handshake";
   require(P >= 0 && B >= 0 && H >= 0 && C >= 0, op, "P, B, H and C must be ≥ 0");
   if (P == 0 || H == 0 || C == 0) return;
   require(W >= 2 * H, op,
           "W = " + std::to_string(W) + " < 2H = " + std::to_string(2 * H) +
               ": a window's head and tail overlap");
-  require(long(H) * C < (1L << 22), op,
-          "H·C = " + std::to_string(long(H) * C) + ", expected < 4194304 (the kernel's frame index)");
+  require(
+      long(H) * C < (1L << 22), op,
+      "H·C = " + std::to_string(long(H) * C) + ", expected < 4194304 (the kernel's frame index)");
   require_elements(op, "x", x, std::size_t(B) * W * C);
   require_elements(op, "pairs", pairs, std::size_t(P) * 2, sizeof(cl_int));
   cl::Kernel& k = ctx.cached_kernel("handshake.cl", "handshake_blend");

@@ -17,7 +17,7 @@ std::vector<std::int32_t> handshake_pairs(const std::vector<int>& utterance_of,
 // w = i / H, blend = (1 − w)·x[prev][W − H + i] + w·x[next][i], written into both. Needs
 // W ≥ 2H (a window's head and tail must not overlap) and each window at most once as prev and
 // once as next (as handshake_pairs builds them).
-void handshake(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& pairs, int P, int B,
-               int W, int H, int C);
+void handshake(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& pairs, int P, int B, int W,
+               int H, int C);
 
 }  // namespace sigcl::ops

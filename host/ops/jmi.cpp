@@ -32,8 +32,8 @@ int JmiPlanBuilder::add_clip(const std::vector<float>& g_norm, int frames, int b
   require(b_blend >= 0, kBuilder, "B_blend = " + std::to_string(b_blend) + ", expected ≥ 0");
   const std::size_t width = std::size_t(6) * joints_;
   require(g_norm.size() == std::size_t(frames) * width, kBuilder,
-          "clip holds " + std::to_string(g_norm.size()) + " floats, expected frames × 6J = " +
-              std::to_string(std::size_t(frames) * width));
+          "clip holds " + std::to_string(g_norm.size()) +
+              " floats, expected frames × 6J = " + std::to_string(std::size_t(frames) * width));
   clip_rows_.push_back(int(tau_.size()));
   clip_frames_.push_back(frames);
   clips_.insert(clips_.end(), g_norm.begin(), g_norm.end());
@@ -46,8 +46,8 @@ int JmiPlanBuilder::add_clip(const std::vector<float>& g_norm, int frames, int b
 
 int JmiPlanBuilder::add_mask(const std::vector<float>& mask) {
   require(mask.size() == std::size_t(joints_), kBuilder,
-          "mask holds " + std::to_string(mask.size()) + " values, expected J = " +
-              std::to_string(joints_));
+          "mask holds " + std::to_string(mask.size()) +
+              " values, expected J = " + std::to_string(joints_));
   for (float m : mask) require(m == 0.0f || m == 1.0f, kBuilder, "mask values must be 0 or 1");
   for (int j = 0; j < joints_; ++j) {
     if (mask[j] == 0.0f) continue;
@@ -64,20 +64,21 @@ int JmiPlanBuilder::add_mask(const std::vector<float>& mask) {
 void JmiPlanBuilder::add_tag(int batch_index, int window_start, int utterance_frames, int s_star,
                              int e_star, int clip, int mask, float lambda) {
   require(batch_index >= 0 && batch_index < batch_, kBuilder,
-          "batch index " + std::to_string(batch_index) + " outside [0, " + std::to_string(batch_) + ")");
+          "batch index " + std::to_string(batch_index) + " outside [0, " + std::to_string(batch_) +
+              ")");
   require(clip >= 0 && clip < int(clip_frames_.size()), kBuilder,
           "clip " + std::to_string(clip) + " was not added");
   require(mask >= 0 && mask + 1 < int(mask_runs_.size()), kBuilder,
           "mask " + std::to_string(mask) + " was not added");
   require(e_star - s_star == clip_frames_[clip], kBuilder,
-          "tag [" + std::to_string(s_star) + ", " + std::to_string(e_star) + ") does not span its clip's " +
-              std::to_string(clip_frames_[clip]) + " frames");
+          "tag [" + std::to_string(s_star) + ", " + std::to_string(e_star) +
+              ") does not span its clip's " + std::to_string(clip_frames_[clip]) + " frames");
   require(lambda >= 0.0f && lambda <= 1.0f, kBuilder, "lambda must be in [0, 1]");
   require(utterance_frames >= 0, kBuilder, "utterance_frames must be ≥ 0");
   const int start = std::max({s_star, 0, window_start});
   const int end = std::min({e_star, utterance_frames, window_start + window_});
   if (start >= end) return;
-  Pending p{batch_index, s_star, int(pending_.size()), {}};
+  Pending p{batch_index, s_star, {}};
   p.record[kSegLocalStart] = start - window_start;
   p.record[kSegLocalEnd] = end - window_start;
   p.record[kSegClipFrame] = start - s_star;

@@ -23,7 +23,7 @@ enum JmiSegmentField {
   kSegTauOffset,       // index of the clip's tau[0] in `tau`
   kSegRunBegin,        // the mask's active-channel runs: [run begin, run end) of `runs`
   kSegRunEnd,
-  kSegLambda,          // λ_inj, as the bits of a float
+  kSegLambda,  // λ_inj, as the bits of a float
   kJmiSegmentInts
 };
 
@@ -61,7 +61,7 @@ class JmiPlanBuilder {
 
  private:
   struct Pending {
-    int batch_index, s_star, order;
+    int batch_index, s_star;
     std::int32_t record[kJmiSegmentInts];
   };
   int batch_, window_, joints_;

@@ -31,8 +31,8 @@ void require_elements(const char* op, const char* field, const cl::Buffer& buffe
                       std::size_t count, std::size_t element_bytes) {
   const std::size_t need = count * element_bytes;
   require(buffer && buffer.bytes() >= need, op,
-          std::string(field) + " holds " + std::to_string(buffer.bytes()) + " bytes, expected at least " +
-              std::to_string(need));
+          std::string(field) + " holds " + std::to_string(buffer.bytes()) +
+              " bytes, expected at least " + std::to_string(need));
 }
 
 }  // namespace sigcl::ops

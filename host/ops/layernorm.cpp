@@ -35,8 +35,8 @@ void layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& gamma,
 }
 
 void add_layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& r,
-                   const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out,
-                   int rows, int D, float eps) {
+                   const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out, int rows,
+                   int D, float eps) {
   launch_layernorm(ctx, "add_layernorm", x, &r, gamma, beta, out, rows, D, eps);
 }
 

@@ -14,7 +14,7 @@ void layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& gamma,
 
 // out = LN(x + r): the residual sum of a post-LN layer, fused. out may alias x (not r).
 void add_layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& r,
-                   const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out,
-                   int rows, int D, float eps = kLayerNormEps);
+                   const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out, int rows,
+                   int D, float eps = kLayerNormEps);
 
 }  // namespace sigcl::ops

@@ -51,8 +51,8 @@ void noise_window(std::uint64_t seed, std::uint32_t utterance, std::uint32_t win
                   std::uint32_t stream, float* out, std::size_t n) {
   const PhiloxKey key = philox_key(seed);
   for (std::size_t block = 0; block * 4 < n; ++block) {
-    const auto z = box_muller4(
-        philox4x32_10({std::uint32_t(block), window, utterance, stream}, key));
+    const auto z =
+        box_muller4(philox4x32_10({std::uint32_t(block), window, utterance, stream}, key));
     for (std::size_t lane = 0; lane < 4 && block * 4 + lane < n; ++lane)
       out[block * 4 + lane] = float(z[lane]);
   }

@@ -9,7 +9,8 @@ void require_view(const char* op, const char* field, const RowsView& v, int B, i
   require(v.offset >= 0 && v.ld >= cols, op,
           std::string(field) + ": offset must be ≥ 0 and ld ≥ cols = " + std::to_string(cols));
   require_layout(op, field, v.layout, N);
-  const std::size_t last_row = std::size_t(B - 1) * v.layout.rows_per_window + v.layout.row_offset + N - 1;
+  const std::size_t last_row =
+      std::size_t(B - 1) * v.layout.rows_per_window + v.layout.row_offset + N - 1;
   require_elements(op, field, v.buffer, std::size_t(v.offset) + last_row * v.ld + cols);
 }
 
