@@ -1,4 +1,3 @@
-// @requires vec16.cl
 // The masked JMI blend of docs/sampling.md, in place on x0_hat for all windows at once:
 //   x0_hat[f, c] = (1 − Φ) · x0_hat[f, c] + Φ · G_norm[clip frame, c],  Φ = λ · τ[clip frame]
 // for the channels c < 6J of active joints; every other element is untouched (bit-identical).
@@ -13,8 +12,28 @@
 //   clips [Σ N_m, 6J]      normalised rot6d; tau [Σ N_m] per clip frame.
 // One work-item per (frame, window) applies that frame's segments in order, so overlapping
 // segments on the same joints compose exactly as the sequential reference; each run is blended
-// in float16 chunks (vec16.cl), touching only active channels.
+// in vector pieces, touching only active channels.
 #define JMI_SEGMENT_INTS 8
+
+// x[0:n] = (1 − phi)·x + phi·g in float16, then float8 / float4 / scalar pieces: runs are often
+// one joint (6 channels), where a padded float16 costs 3× more (measured).
+inline __attribute__((always_inline)) void jmi_blend_run(__global float* x,
+                                                         __global const float* g, int n,
+                                                         float phi) {
+  const float keep = 1.0f - phi;
+  int k = 0;
+  for (; k + 16 <= n; k += 16)
+    vstore16(keep * vload16(0, x + k) + phi * vload16(0, g + k), 0, x + k);
+  if (k + 8 <= n) {
+    vstore8(keep * vload8(0, x + k) + phi * vload8(0, g + k), 0, x + k);
+    k += 8;
+  }
+  if (k + 4 <= n) {
+    vstore4(keep * vload4(0, x + k) + phi * vload4(0, g + k), 0, x + k);
+    k += 4;
+  }
+  for (; k < n; ++k) x[k] = keep * x[k] + phi * g[k];
+}
 
 __kernel void jmi_blend_frames(const int B, const int W, const int C, const int J,
                                __global const int* window_segments, __global const int* segments,
@@ -33,12 +52,8 @@ __kernel void jmi_blend_frames(const int B, const int W, const int C, const int 
     const float phi = as_float(seg[7]) * tau[seg[4] + clip_frame];
     __global const float* g = clips + (size_t)(seg[3] + clip_frame) * (6 * J);
     for (int r = seg[5]; r < seg[6]; ++r) {
-      const int c1 = runs[2 * r + 1];
-      for (int c = runs[2 * r]; c < c1; c += 16) {
-        const int count = min(16, c1 - c);
-        const float16 x = vec16_load(row + c, count);
-        vec16_store((1.0f - phi) * x + phi * vec16_load(g + c, count), row + c, count);
-      }
+      const int c0 = runs[2 * r];
+      jmi_blend_run(row + c0, g + c0, runs[2 * r + 1] - c0, phi);
     }
   }
 }
