@@ -33,6 +33,19 @@ struct OpCase {
 // Every case of every op, in a stable order. Each op contributes its own list (cases_*.cpp).
 std::vector<OpCase> all_cases();
 std::vector<OpCase> normalize_cases();
+// The non-GEMM model and sampler ops (cases_layernorm.cpp … cases_jmi.cpp).
+std::vector<OpCase> layernorm_cases();
+std::vector<OpCase> activation_cases();
+std::vector<OpCase> film_cases();
+std::vector<OpCase> token_row_cases();
+std::vector<OpCase> embedding_cases();
+std::vector<OpCase> gather_rows_cases();
+std::vector<OpCase> slices_cases();
+std::vector<OpCase> conv1d_cases();
+std::vector<OpCase> noise_cases();
+std::vector<OpCase> ddim_cases();
+std::vector<OpCase> handshake_cases();
+std::vector<OpCase> jmi_cases();
 
 // Distinct op names in all_cases(), in order of first appearance.
 std::vector<std::string> op_names(const std::vector<OpCase>& cases);
@@ -50,6 +63,11 @@ struct Peak {
   double gbps = 0;    // copy bandwidth (bytes read + written per second)
 };
 Peak measure_peak(cl::Context& ctx);
+
+// Median seconds of the peak copy kernel moving `bytes` in total (bytes/2 read, bytes/2
+// written): what a memory-bound op's own footprint gets from caches and DRAM at that moment.
+// On a shared machine it is the steadier yardstick, timed next to the op.
+double time_copy_of(cl::Context& ctx, double bytes, double min_total_seconds = 0.3);
 
 struct PerfSample {
   double median_seconds = 0;
