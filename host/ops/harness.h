@@ -33,6 +33,7 @@ struct OpCase {
 // Every case of every op, in a stable order. Each op contributes its own list (cases_*.cpp).
 std::vector<OpCase> all_cases();
 std::vector<OpCase> normalize_cases();
+std::vector<OpCase> gemm_cases();
 
 // Distinct op names in all_cases(), in order of first appearance.
 std::vector<std::string> op_names(const std::vector<OpCase>& cases);

@@ -1,0 +1,155 @@
+#include "host/ops/gemm.h"
+
+#include <climits>
+#include <cstdlib>
+#include <vector>
+
+#include "host/common/error.h"
+#include "host/ops/gemm_launch.h"
+#include "host/ops/gemm_tuning.h"
+
+namespace sigcl::ops {
+namespace {
+
+constexpr int kPanel = 32;  // output columns per packed panel: gemm_cpu.cl's GEMM_NV = 2
+
+bool uses(const PackedLinear& layer, GemmVariant v) {
+  for (GemmVariant c : layer.variant)
+    if (c == v) return true;
+  return false;
+}
+
+// [ceil(N/width)][K][width]: one k step of a panel is `width` contiguous output columns.
+std::vector<float> pack_panels(const float* W, int N, int K, int width) {
+  const int panels = (N + width - 1) / width;
+  std::vector<float> p(std::size_t(panels) * K * width, 0.0f);
+  for (int n = 0; n < N; ++n) {
+    const std::size_t base = std::size_t(n / width) * K * width + n % width;
+    for (int k = 0; k < K; ++k) p[base + std::size_t(k) * width] = W[std::size_t(n) * K + k];
+  }
+  return p;
+}
+
+void check_view(const MatrixView& v, const char* name, int rows, int cols) {
+  const std::string what = std::string("linear: ") + name;
+  if (!v.buffer || !*v.buffer) throw InputError(what + " has no buffer");
+  const long ld = v.ld ? v.ld : cols;
+  if (v.offset < 0 || ld < cols)
+    throw InputError(what + " needs offset ≥ 0 and ld ≥ " + std::to_string(cols) + ", got offset " +
+                     std::to_string(v.offset) + " ld " + std::to_string(ld));
+  const long long last = v.offset + (long long)(rows - 1) * ld + cols;  // one past, elements
+  if (last > (long long)(v.buffer->bytes() / sizeof(float)))
+    throw InputError(what + " [" + std::to_string(rows) + ", " + std::to_string(cols) +
+                     "] at offset " + std::to_string(v.offset) + " ld " + std::to_string(ld) +
+                     " overruns its buffer of " + std::to_string(v.buffer->bytes() / 4) +
+                     " floats");
+  if (last > INT_MAX) throw InputError(what + " spans more than 2^31 elements");
+}
+
+}  // namespace
+
+const char* variant_name(GemmVariant v) {
+  switch (v) {
+    case GemmVariant::cpu: return "cpu";
+    case GemmVariant::tiled: return "tiled";
+    case GemmVariant::clblast: return "clblast";
+  }
+  return "?";
+}
+
+GemmVariant parse_variant(const std::string& name, const std::string& what) {
+  for (GemmVariant v : {GemmVariant::cpu, GemmVariant::tiled, GemmVariant::clblast})
+    if (name == variant_name(v)) return v;
+  throw InputError(what + " is '" + name + "'; expected cpu, tiled or clblast");
+}
+
+std::optional<GemmVariant> forced_variant_from_env() {
+  const char* s = std::getenv("SIGCL_GEMM_VARIANT");
+  if (!s || !*s) return std::nullopt;
+  return parse_variant(s, "SIGCL_GEMM_VARIANT");
+}
+
+int gemm_bucket(int M) { return M <= 32 ? 0 : M <= 512 ? 1 : 2; }
+int gemm_bucket_representative(int b) { return b == 0 ? 16 : b == 1 ? 197 : 1576; }
+const char* gemm_bucket_name(int b) { return b == 0 ? "m<=32" : b == 1 ? "m<=512" : "m>512"; }
+
+LinearArgs LinearArgs::dense(int M, const cl::Buffer& x, const cl::Buffer& y, Activation act) {
+  LinearArgs a;
+  a.M = M;
+  a.x.buffer = &x;
+  a.y.buffer = &y;
+  a.act = act;
+  return a;
+}
+
+PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, int N, int K,
+                            const PrepareOptions& options) {
+  if (N < 1 || K < 1)
+    throw InputError("prepare_linear: weight shape [" + std::to_string(N) + ", " +
+                     std::to_string(K) + "] must be positive");
+  PackedLinear layer;
+  layer.N = N;
+  layer.K = K;
+  layer.panel_width = kPanel;
+  const int padded = (N + kPanel - 1) / kPanel * kPanel;
+  std::vector<float> bias(padded, 0.0f);
+  if (b) std::copy(b, b + N, bias.begin());
+  layer.bias = ctx.upload(bias);
+
+  std::optional<GemmVariant> forced = options.variant ? options.variant : forced_variant_from_env();
+  if (forced) {
+    if (!detail::gemm_variant_supported(ctx.device(), *forced))
+      throw InputError(std::string("GEMM variant ") + variant_name(*forced) +
+                       " cannot run on " + ctx.device().name);
+    layer.variant.fill(*forced);
+  } else {
+    // Tuning needs every layout; afterwards only the winners' stay.
+    layer.panels = ctx.upload(pack_panels(W, N, K, layer.panel_width));
+    layer.plain = ctx.upload(std::vector<float>(W, W + std::size_t(N) * K));
+    layer.variant = detail::tune_linear(ctx, layer, options.cache);
+  }
+  if (!uses(layer, GemmVariant::cpu))
+    layer.panels.reset();
+  else if (!layer.panels)
+    layer.panels = ctx.upload(pack_panels(W, N, K, layer.panel_width));
+  const bool plain = uses(layer, GemmVariant::tiled) || uses(layer, GemmVariant::clblast);
+  if (!plain)
+    layer.plain.reset();
+  else if (!layer.plain)
+    layer.plain = ctx.upload(std::vector<float>(W, W + std::size_t(N) * K));
+  return layer;
+}
+
+void linear_with(cl::Context& ctx, GemmVariant variant, const PackedLinear& layer,
+                 const LinearArgs& a) {
+  if (a.M < 1) throw InputError("linear: M must be ≥ 1, got " + std::to_string(a.M));
+  check_view(a.x, "X", a.M, layer.K);
+  check_view(a.y, "Y", a.M, layer.N);
+  if (a.residual.buffer) {
+    check_view(a.residual, "residual", a.M, layer.N);
+    if (a.residual.buffer->get() == a.y.buffer->get())
+      throw InputError("linear: the residual must not alias Y");
+  }
+  if (a.x.buffer->get() == a.y.buffer->get())
+    throw InputError("linear: Y must not alias X");
+  const cl::Buffer& weights = variant == GemmVariant::cpu ? layer.panels : layer.plain;
+  if (!weights)
+    throw RuntimeError(std::string("linear: the layer was not prepared for variant ") +
+                       variant_name(variant));
+  switch (variant) {
+    case GemmVariant::cpu: return detail::launch_gemm_cpu(ctx, layer, a);
+    case GemmVariant::tiled: return detail::launch_gemm_tiled(ctx, layer, a);
+    case GemmVariant::clblast: return detail::launch_gemm_clblast(ctx, layer, a);
+  }
+}
+
+void linear(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& args) {
+  linear_with(ctx, layer.variant_for(args.M), layer, args);
+}
+
+void linear(cl::Context& ctx, const PackedLinear& layer, const cl::Buffer& X, const cl::Buffer& Y,
+            int M, Activation act) {
+  linear(ctx, layer, LinearArgs::dense(M, X, Y, act));
+}
+
+}  // namespace sigcl::ops

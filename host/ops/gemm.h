@@ -1,0 +1,92 @@
+#pragma once
+// Linear layers on the device: Y = act(X·Wᵀ + b) (+ R), W a torch Linear weight [N, K].
+//
+// Use:
+//   PackedLinear qkv = prepare_linear(ctx, W.data(), b.data(), 1536, 512);  // once, at load
+//   linear(ctx, qkv, x, y, M);                                  // y[M,1536] = x[M,512]·Wᵀ + b
+//   linear(ctx, ff1, x, h, M, Activation::gelu);                // fused exact GELU
+//   LinearArgs a = LinearArgs::dense(M, attn, y);               // general form: offsets, ld,
+//   a.residual = {&x};  linear(ctx, out_proj, a);               // residual add, …
+//
+// prepare_linear picks, per M bucket (gemm_bucket), the fastest of three candidates for this
+// device and (N, K) — from the tuning cache (tuning_cache.h), else by measuring them once — and
+// keeps only the weight layouts the winners read. Candidates:
+//   cpu      register-blocked kernel for CPUs (kernels/gemm_cpu.cl), W packed in 32-column panels
+//   tiled    local-memory tiled kernel for GPUs (kernels/gemm_tiled.cl), W as given
+//   clblast  clblast::Gemm (row-major, B transposed) + a bias/activation/residual kernel
+// SIGCL_GEMM_VARIANT=cpu|tiled|clblast (or PrepareOptions::variant) forces one candidate for
+// every M and skips tuning.
+//
+// Any M ≥ 1, N ≥ 1, K ≥ 1; edges are handled in the kernels (no padding of X, Y or R). X, Y and
+// R are row-major with an element offset and a leading dimension; Y must alias neither X nor R.
+#include <array>
+#include <optional>
+#include <string>
+
+#include "host/runtime/context.h"
+
+namespace sigcl::ops {
+
+class TuningCache;
+
+enum class Activation { none = 0, gelu = 1, silu = 2 };  // codes match kernels/gemm_act.cl
+enum class GemmVariant { cpu, tiled, clblast };
+
+const char* variant_name(GemmVariant v);
+// "cpu", "tiled" or "clblast"; anything else throws InputError naming `what`.
+GemmVariant parse_variant(const std::string& name, const std::string& what);
+// The variant SIGCL_GEMM_VARIANT forces, if set.
+std::optional<GemmVariant> forced_variant_from_env();
+
+// M buckets a tuning decision covers; each is measured at its representative M.
+constexpr int kGemmBuckets = 3;
+int gemm_bucket(int M);                 // 0: M ≤ 32, 1: M ≤ 512, 2: larger
+int gemm_bucket_representative(int b);  // 16, 197, 1576 (one window of 197 tokens, eight)
+const char* gemm_bucket_name(int b);
+
+// A row-major matrix inside a buffer. ld = 0 means dense (ld = the matrix's width).
+struct MatrixView {
+  const cl::Buffer* buffer = nullptr;
+  long offset = 0;  // in elements
+  int ld = 0;
+};
+
+struct LinearArgs {
+  int M = 0;
+  MatrixView x;         // [M, K]
+  MatrixView y;         // [M, N]
+  MatrixView residual;  // [M, N], added after the activation; buffer nullptr = none
+  Activation act = Activation::none;
+  static LinearArgs dense(int M, const cl::Buffer& x, const cl::Buffer& y,
+                          Activation act = Activation::none);
+};
+
+struct PackedLinear {
+  int N = 0, K = 0;
+  std::array<GemmVariant, kGemmBuckets> variant{};  // the choice per M bucket
+  int panel_width = 32;  // output columns per packed panel (cpu)
+  cl::Buffer panels;  // [ceil(N/panel_width)][K][panel_width], zero past N (cpu)
+  cl::Buffer plain;   // [N][K] as given (tiled, clblast)
+  cl::Buffer bias;    // [ceil(N/32)·32], zero past N (all); b = nullptr gives zeros
+  GemmVariant variant_for(int M) const { return variant[gemm_bucket(M)]; }
+};
+
+struct PrepareOptions {
+  std::optional<GemmVariant> variant;  // force one candidate (else SIGCL_GEMM_VARIANT, else tune)
+  TuningCache* cache = nullptr;        // nullptr: TuningCache::shared()
+};
+
+// W [N, K] row-major, b [N] (or nullptr): uploads the layouts the chosen variants need.
+PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, int N, int K,
+                            const PrepareOptions& options = {});
+
+// Runs the variant chosen for args.M. Bad shapes or views throw InputError.
+void linear(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& args);
+// Dense X [M, K] → Y [M, N].
+void linear(cl::Context& ctx, const PackedLinear& layer, const cl::Buffer& X, const cl::Buffer& Y,
+            int M, Activation act = Activation::none);
+// Runs one given variant (its layout must have been prepared): for tuning and tests.
+void linear_with(cl::Context& ctx, GemmVariant variant, const PackedLinear& layer,
+                 const LinearArgs& args);
+
+}  // namespace sigcl::ops

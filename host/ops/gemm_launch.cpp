@@ -1,0 +1,121 @@
+#include "host/ops/gemm_launch.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+
+#include <clblast.h>
+
+#include "host/common/error.h"
+
+namespace sigcl::ops::detail {
+namespace {
+
+constexpr int kCpuRows = 12;  // GEMM_MR: rows per register tile
+constexpr int kTiledEdge = 64;   // Y tile edge of gemm_tiled.cl
+constexpr int kTiledLocal = 16;  // its work-group edge
+
+// Leading dimensions resolved (0 = dense) and the residual's buffer or a null handle.
+struct Views {
+  cl_mem x, y, r;
+  int ldx, ldy, ldr;
+  int x_off, y_off, r_off;
+};
+
+Views resolve(const PackedLinear& layer, const LinearArgs& a) {
+  Views v{};
+  v.x = a.x.buffer->get();
+  v.y = a.y.buffer->get();
+  v.r = a.residual.buffer ? a.residual.buffer->get() : nullptr;
+  v.ldx = a.x.ld ? a.x.ld : layer.K;
+  v.ldy = a.y.ld ? a.y.ld : layer.N;
+  v.ldr = a.residual.ld ? a.residual.ld : layer.N;
+  v.x_off = int(a.x.offset);
+  v.y_off = int(a.y.offset);
+  v.r_off = int(a.residual.offset);
+  return v;
+}
+
+// How gemm_cpu.cl splits Y over work-items.
+struct CpuBlocking {
+  int rows_per_item, panels_per_item, k_block;
+};
+
+// Macro tiles of 96 rows × 8 panels (256 columns): the item's W panels (8·K·128 bytes, 512 KB
+// at K = 512) stay in L2 while its 8 row blocks pass, and items number ~100 for the transformer
+// shapes, plenty for the work-group scheduler to balance over the cores. Small problems split
+// further, down to one register tile per item, until there are 8 items per compute unit. K is
+// cut into near-equal blocks of at most 512 so a row block's slice of X (12 rows · 2 KB) stays in
+// L1; measured on PoCL, blocking K = 512 any finer only lost speed.
+CpuBlocking cpu_blocking(const cl::DeviceInfo& device, int M, int N, int K, int panel_width) {
+  const int row_blocks = (M + kCpuRows - 1) / kCpuRows;
+  const int panels = (N + panel_width - 1) / panel_width;
+  int rb = std::min(8, row_blocks), pp = std::min(8, panels);
+  const long want = 8L * std::max<std::uint32_t>(1, device.compute_units);
+  auto items = [&] {
+    return long((row_blocks + rb - 1) / rb) * ((panels + pp - 1) / pp);
+  };
+  while (items() < want && (rb > 1 || pp > 1)) {
+    if (rb >= pp)
+      rb = (rb + 1) / 2;
+    else
+      pp = (pp + 1) / 2;
+  }
+  const int k_blocks = (K + 511) / 512;
+  return {rb * kCpuRows, pp, (K + k_blocks - 1) / k_blocks};
+}
+
+}  // namespace
+
+void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a) {
+  const Views v = resolve(layer, a);
+  const CpuBlocking b = cpu_blocking(ctx.device(), a.M, layer.N, layer.K, layer.panel_width);
+  const int panels = (layer.N + layer.panel_width - 1) / layer.panel_width;
+  const std::size_t gx = (panels + b.panels_per_item - 1) / b.panels_per_item;
+  const std::size_t gy = (a.M + b.rows_per_item - 1) / b.rows_per_item;
+  cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu",
+                                    "-DGEMM_MR=" + std::to_string(kCpuRows) + " -DGEMM_NV=" +
+                                        std::to_string(layer.panel_width / 16));
+  k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.panels, layer.bias, v.y, v.y_off, v.ldy,
+         v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item, b.k_block);
+  ctx.launch(k, cl::Range(gx, gy), cl::Range(1, 1), "gemm_cpu");
+}
+
+void launch_gemm_tiled(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a) {
+  const Views v = resolve(layer, a);
+  cl::Kernel& k = ctx.cached_kernel("gemm_tiled.cl", "gemm_tiled");
+  k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.plain, layer.bias, v.y, v.y_off, v.ldy,
+         v.r, v.r_off, v.ldr, int(a.act));
+  // 64 × 64 outputs per 16 × 16 work-group (kernels/gemm_tiled.cl).
+  const std::size_t gx = (layer.N + kTiledEdge - 1) / kTiledEdge * kTiledLocal;
+  const std::size_t gy = (a.M + kTiledEdge - 1) / kTiledEdge * kTiledLocal;
+  ctx.launch(k, cl::Range(gx, gy), cl::Range(kTiledLocal, kTiledLocal), "gemm_tiled");
+}
+
+void launch_gemm_clblast(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a) {
+  const Views v = resolve(layer, a);
+  cl_command_queue queue = ctx.queue();
+  cl_event event = nullptr;
+  const auto status = clblast::Gemm<float>(
+      clblast::Layout::kRowMajor, clblast::Transpose::kNo, clblast::Transpose::kYes, a.M, layer.N,
+      layer.K, 1.0f, v.x, v.x_off, v.ldx, layer.plain.get(), 0, layer.K, 0.0f, v.y, v.y_off, v.ldy,
+      &queue, ctx.profiler() ? &event : nullptr);
+  if (status != clblast::StatusCode::kSuccess)
+    throw RuntimeError("clblast::Gemm failed with status " + std::to_string(int(status)) +
+                       " for M=" + std::to_string(a.M) + " N=" + std::to_string(layer.N) +
+                       " K=" + std::to_string(layer.K));
+  if (event) ctx.profiler()->record("gemm_clblast", event);
+  cl::Kernel& k = ctx.cached_kernel("gemm_epilogue.cl", "gemm_epilogue");
+  k.args(a.M, layer.N, layer.bias, v.y, v.y_off, v.ldy, v.r, v.r_off, v.ldr, int(a.act));
+  const std::size_t local_x = std::min<std::size_t>(64, layer.N);
+  ctx.launch(k, cl::Range(layer.N, a.M), cl::Range(local_x, 1), "gemm_epilogue");
+}
+
+bool gemm_variant_supported(const cl::DeviceInfo& device, GemmVariant v) {
+  if (v != GemmVariant::tiled) return true;
+  const std::size_t local_bytes = 2 * 16 * (kTiledEdge + 1) * sizeof(float);
+  return device.max_work_group_size >= std::size_t(kTiledLocal * kTiledLocal) &&
+         device.local_mem_bytes >= local_bytes;
+}
+
+}  // namespace sigcl::ops::detail

@@ -1,0 +1,14 @@
+#pragma once
+// The launch of each GEMM candidate on already validated arguments (gemm.cpp validates).
+#include "host/ops/gemm.h"
+
+namespace sigcl::ops::detail {
+
+void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a);
+void launch_gemm_tiled(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a);
+void launch_gemm_clblast(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a);
+
+// Whether a candidate can run on this device at all (work-group and local-memory limits).
+bool gemm_variant_supported(const cl::DeviceInfo& device, GemmVariant v);
+
+}  // namespace sigcl::ops::detail
