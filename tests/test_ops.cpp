@@ -23,12 +23,14 @@ void check_op(const std::string& name) {
 }
 
 // The ops this file checks; the last test keeps it in step with the harness table.
-const std::vector<std::string> kOps = {"normalize", "denormalize"};
+const std::vector<std::string> kOps = {"normalize", "denormalize", "gemm", "attention"};
 
 }  // namespace
 
 TEST_CASE("op normalize matches its reference", "[ops]") { check_op("normalize"); }
 TEST_CASE("op denormalize matches its reference", "[ops]") { check_op("denormalize"); }
+TEST_CASE("op gemm matches its reference", "[ops]") { check_op("gemm"); }
+TEST_CASE("op attention matches its reference", "[ops]") { check_op("attention"); }
 
 TEST_CASE("every op of the harness table has a test case here", "[ops]") {
   for (const auto& name : ops::op_names(ops::all_cases())) {

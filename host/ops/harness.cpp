@@ -9,7 +9,7 @@ namespace sigcl::ops {
 
 std::vector<OpCase> all_cases() {
   std::vector<OpCase> all;
-  for (auto list : {normalize_cases, gemm_cases}) {
+  for (auto list : {normalize_cases, gemm_cases, attention_cases}) {
     auto cases = list();
     all.insert(all.end(), std::make_move_iterator(cases.begin()),
                std::make_move_iterator(cases.end()));

@@ -34,6 +34,7 @@ struct OpCase {
 std::vector<OpCase> all_cases();
 std::vector<OpCase> normalize_cases();
 std::vector<OpCase> gemm_cases();
+std::vector<OpCase> attention_cases();
 
 // Distinct op names in all_cases(), in order of first appearance.
 std::vector<std::string> op_names(const std::vector<OpCase>& cases);

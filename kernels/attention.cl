@@ -1,0 +1,210 @@
+// Fused multi-head self-attention, softmax(Q·Kᵀ/√hd)·V per (window, head), no mask, read
+// straight from the QKV projection (torch MultiheadAttention in_proj order): row t of window b
+// holds [Q | K | V], D = heads·hd columns each, head h at columns h·hd … (h+1)·hd of each.
+// Writes out[b·L + t, h·hd + d], ready for the out-projection.
+//
+// Shaped for CPUs (explicit float16, no local memory). One work-item takes ATT_QB = 16·ATT_QV
+// queries of one (window, head) and walks the keys in chunks of ATT_CHUNK with an online
+// softmax (running max m and sum l per query; the accumulated output is rescaled once per
+// chunk). Per chunk:
+//   1. scores S = Q·Kᵀ for the whole chunk into private memory, queries in vector lanes: a
+//      register tile of ATT_KB keys × ATT_QB queries, K values broadcast from memory, Qᵀ
+//      (pre-scaled by log2(e)/√hd, so exponentials are exp2) from a private copy;
+//   2. the softmax update, lane-wise: chunk max, weights P = 2^(S − m), sums;
+//   3. O += P·V as a register tile of ATT_PQ queries × 32 head dims over the chunk's keys, from
+//      a contiguous private copy of the chunk's V tile, P broadcast; O stays in private memory.
+// Both products are long register-blocked loops like gemm_cpu.cl's (measured on PoCL: P·V at
+// ~70% of the FMA peak, Q·Kᵀ ~60%). Queries past L are clamped on load and never stored; a
+// chunk's last key block clamps its key rows and its extra scores are never read.
+
+#ifndef ATT_QV
+#define ATT_QV 2  // float16 vectors of queries per work-item
+#endif
+#ifndef ATT_KB
+#define ATT_KB 12  // keys per score tile: ATT_KB·ATT_QV accumulators
+#endif
+#ifndef ATT_CHUNK
+#define ATT_CHUNK 252  // keys per softmax chunk, a multiple of ATT_KB (one L = 197 window)
+#endif
+#define ATT_PQ 8  // queries per P·V tile (a float8 of P per key): ATT_PQ·2 accumulators
+#ifndef ATT_HD_MAX
+#define ATT_HD_MAX 128  // the private arrays are sized for this head dim
+#endif
+#define ATT_QB (16 * ATT_QV)
+#define ATT_ROW16 (ATT_HD_MAX / 16)  // float16 vectors per row of O
+
+#if ATT_CHUNK % ATT_KB || ATT_HD_MAX % 16
+#error "ATT_CHUNK must be a multiple of ATT_KB and ATT_HD_MAX of 16"
+#endif
+
+// Weights below 2^−100 of the running max are taken as 2^−100 (harmless: at most L·2^−100 of a
+// sum that is ≥ 1) so nothing underflows into denormals, which x86 runs ~50× slower.
+#define ATT_EXP2_FLOOR -100.0f
+
+// 2^x for x in [ATT_EXP2_FLOOR, 0], the only range the kernel asks for: 2^round(x) built in the
+// exponent bits times the degree-6 Taylor polynomial of 2^t, t in [−½, ½] (relative error
+// ≤ 1.3e-7). Adding 1.5·2^23 rounds x to an integer held in the low mantissa bits, which gives
+// both round(x) and its integer without the library's rint (scalarised by PoCL) or exp2 (3×
+// the instructions, as it handles every input).
+float16 att_exp2(float16 x) {
+  const float16 shifted = x + 12582912.0f;
+  const float16 t = x - (shifted - 12582912.0f);
+  const int16 e = as_int16(shifted) - 0x4B400000;
+  float16 p = 1.5403530e-4f;
+  p = fma(p, t, 1.3333558e-3f);
+  p = fma(p, t, 9.6181291e-3f);
+  p = fma(p, t, 5.5504109e-2f);
+  p = fma(p, t, 2.4022651e-1f);
+  p = fma(p, t, 6.9314718e-1f);
+  p = fma(p, t, 1.0f);
+  return p * as_float16((e + 127) << 23);
+}
+
+// O[q][d0 … d0 + 16·NV) of queries pq … pq + ATT_PQ: rescale by alpha, add Σ_j P[j][q]·V[j][d]
+// with V[j][d0 …] from the tile copy vt.
+#define ATT_PV_TILE(NV)                                                                      \
+  {                                                                                          \
+    float16 acc[ATT_PQ][NV];                                                                 \
+    _Pragma("unroll") for (int i = 0; i < ATT_PQ; ++i)                                       \
+      _Pragma("unroll") for (int u = 0; u < NV; ++u)                                         \
+        acc[i][u] = o[(pq + i) * ATT_ROW16 + d0 / 16 + u] * alpha_l[pq + i];                \
+    const float* p_tile = (const float*)(w + (pq / ATT_PQ) * ATT_CHUNK);                     \
+    for (int j = 0; j < n; ++j) {                                                            \
+      float16 val[NV];                                                                       \
+      _Pragma("unroll") for (int u = 0; u < NV; ++u) val[u] = vt[2 * j + u];                 \
+      _Pragma("unroll") for (int i = 0; i < ATT_PQ; ++i) {                                   \
+        const float16 p = (float16)(p_tile[j * ATT_PQ + i]);                                 \
+        _Pragma("unroll") for (int u = 0; u < NV; ++u) acc[i][u] = fma(p, val[u], acc[i][u]); \
+      }                                                                                      \
+    }                                                                                        \
+    _Pragma("unroll") for (int i = 0; i < ATT_PQ; ++i)                                       \
+      _Pragma("unroll") for (int u = 0; u < NV; ++u)                                         \
+        o[(pq + i) * ATT_ROW16 + d0 / 16 + u] = acc[i][u];                                   \
+  }
+
+__kernel void attention(const int L, const int heads, const int hd, const float q_scale,
+                        __global const float* qkv, const int qkv_off, const int ld_qkv,
+                        __global float* out, const int out_off, const int ld_out) {
+  const int q0 = get_global_id(0) * ATT_QB;
+  const int h = get_global_id(1), b = get_global_id(2);
+  if (q0 >= L) return;
+  const int D = heads * hd;
+  const __global float* base = qkv + qkv_off + (size_t)b * L * ld_qkv + h * hd;
+
+  float16 qT[ATT_HD_MAX * ATT_QV];  // [d][query]
+  // Scores, then weights, as [query tile of ATT_PQ][key]: a P·V tile reads its weights
+  // contiguously (6 KB for 197 keys), which leaves L1 to the V tile it streams against.
+  float8 w[ATT_QB / ATT_PQ * ATT_CHUNK];
+  // Private arrays are float16 so that whole-vector accesses are single aligned moves (PoCL
+  // splits vload16/vstore16 on a float pointer into three); scalars go through float views.
+  float16 o[ATT_QB * ATT_ROW16];    // [query][d]
+  float16 alpha16[ATT_QV];
+  float16 vt[2 * ATT_CHUNK];        // [key][32 dims]: the V tile of the chunk
+  float* q_lanes = (float*)qT;
+  float* o_lanes = (float*)o;
+  float* alpha_l = (float*)alpha16;
+  for (int i = 0; i < ATT_QB; ++i) {
+    const __global float* q = base + (size_t)min(q0 + i, L - 1) * ld_qkv;
+    for (int d = 0; d < hd; ++d) q_lanes[d * ATT_QB + i] = q[d] * q_scale;
+  }
+  for (int i = 0; i < ATT_QB * ATT_ROW16; ++i) o[i] = 0.0f;
+
+  float16 m[ATT_QV], l[ATT_QV];
+#pragma unroll
+  for (int v = 0; v < ATT_QV; ++v) {
+    m[v] = -INFINITY;
+    l[v] = 0.0f;
+  }
+
+  for (int c0 = 0; c0 < L; c0 += ATT_CHUNK) {
+    const int n = min(ATT_CHUNK, L - c0);  // keys in this chunk
+    // 1. Scores of the chunk.
+    for (int jb = 0; jb < n; jb += ATT_KB) {
+      const __global float* kr[ATT_KB];
+#pragma unroll
+      for (int j = 0; j < ATT_KB; ++j)
+        kr[j] = base + (size_t)(c0 + min(jb + j, n - 1)) * ld_qkv + D;
+      float16 acc[ATT_KB][ATT_QV];
+#pragma unroll
+      for (int j = 0; j < ATT_KB; ++j)
+#pragma unroll
+        for (int v = 0; v < ATT_QV; ++v) acc[j][v] = 0.0f;
+      for (int d = 0; d < hd; ++d) {
+        float16 q[ATT_QV];
+#pragma unroll
+        for (int v = 0; v < ATT_QV; ++v) q[v] = qT[d * ATT_QV + v];
+#pragma unroll
+        for (int j = 0; j < ATT_KB; ++j) {
+          const float16 k = (float16)(kr[j][d]);
+#pragma unroll
+          for (int v = 0; v < ATT_QV; ++v) acc[j][v] = fma(q[v], k, acc[j][v]);
+        }
+      }
+#pragma unroll
+      for (int j = 0; j < ATT_KB; ++j)
+#pragma unroll
+        for (int v = 0; v < ATT_QV; ++v) {
+          w[(2 * v) * ATT_CHUNK + jb + j] = acc[j][v].lo;
+          w[(2 * v + 1) * ATT_CHUNK + jb + j] = acc[j][v].hi;
+        }
+    }
+    // 2. Online softmax update, lane-wise.
+#pragma unroll
+    for (int v = 0; v < ATT_QV; ++v) {
+      float8* lo = w + (2 * v) * ATT_CHUNK;
+      float8* hi = w + (2 * v + 1) * ATT_CHUNK;
+      float16 mx = m[v];
+      for (int j = 0; j < n; ++j) mx = fmax(mx, (float16)(lo[j], hi[j]));
+      const float16 alpha = att_exp2(fmax(m[v] - mx, ATT_EXP2_FLOOR));
+      m[v] = mx;
+      float16 sum = 0.0f;
+      for (int j = 0; j < n; ++j) {
+        const float16 p = att_exp2(fmax((float16)(lo[j], hi[j]) - mx, ATT_EXP2_FLOOR));
+        lo[j] = p.lo;
+        hi[j] = p.hi;
+        sum += p;
+      }
+      l[v] = fma(l[v], alpha, sum);
+      alpha16[v] = alpha;
+    }
+    // 3. O = alpha·O + P·V, 32 head dims at a time (then 16, then single columns). Each V tile
+    //    (n keys × 32 dims) is first copied to contiguous private memory: read in place, its
+    //    rows sit ld_qkv apart — 6 KB for the paper model, a multiple of 2 KB, which maps a
+    //    column tile onto 4 of L1's 64 sets. Query tiles wholly past L are skipped.
+    const __global float* vbase = base + (size_t)c0 * ld_qkv + 2 * D;
+    const int valid = min(ATT_QB, L - q0);
+    int d0 = 0;
+    for (; d0 + 32 <= hd; d0 += 32) {
+      for (int j = 0; j < n; ++j) {
+        vt[2 * j] = vload16(0, vbase + (size_t)j * ld_qkv + d0);
+        vt[2 * j + 1] = vload16(1, vbase + (size_t)j * ld_qkv + d0);
+      }
+      for (int pq = 0; pq < valid; pq += ATT_PQ) ATT_PV_TILE(2)
+    }
+    if (d0 + 16 <= hd) {
+      for (int j = 0; j < n; ++j) vt[2 * j] = vload16(0, vbase + (size_t)j * ld_qkv + d0);
+      for (int pq = 0; pq < valid; pq += ATT_PQ) ATT_PV_TILE(1)
+      d0 += 16;
+    }
+    for (; d0 < hd; ++d0)
+      for (int i = 0; i < valid; ++i) {
+        float acc = o_lanes[i * ATT_HD_MAX + d0] * alpha_l[i];
+        for (int j = 0; j < n; ++j)
+          acc = fma(((const float*)(w + i / ATT_PQ * ATT_CHUNK + j))[i % ATT_PQ],
+                    vbase[(size_t)j * ld_qkv + d0], acc);
+        o_lanes[i * ATT_HD_MAX + d0] = acc;
+      }
+  }
+
+  // out = O / l, row by row.
+#pragma unroll
+  for (int v = 0; v < ATT_QV; ++v) alpha16[v] = 1.0f / l[v];
+  const int rows = min(ATT_QB, L - q0);
+  for (int i = 0; i < rows; ++i) {
+    __global float* dst = out + out_off + (size_t)(b * L + q0 + i) * ld_out + h * hd;
+    const float r = alpha_l[i];
+    int d = 0;
+    for (; d + 16 <= hd; d += 16) vstore16(o[i * ATT_ROW16 + d / 16] * r, 0, dst + d);
+    for (; d < hd; ++d) dst[d] = o_lanes[i * ATT_HD_MAX + d] * r;
+  }
+}

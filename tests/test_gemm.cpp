@@ -1,0 +1,193 @@
+// The linear-layer API around the GEMM kernels: tuning cache, forced variants, validation.
+// (Numerical agreement of every variant and shape is the harness table's job: test_ops.cpp.)
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "host/common/error.h"
+#include "host/ops/gemm.h"
+#include "host/ops/gemm_tuning.h"
+#include "host/ops/harness.h"
+#include "host/ops/tuning_cache.h"
+#include "tests/support.h"
+
+using namespace sigcl;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kN = 40, kK = 24;
+
+ops::PackedLinear prepare(ops::TuningCache* cache, std::optional<ops::GemmVariant> v = {}) {
+  const auto W = ops::random_floats(kN * kK, 1), b = ops::random_floats(kN, 2);
+  ops::PrepareOptions o;
+  o.cache = cache;
+  o.variant = v;
+  return ops::prepare_linear(test::context(), W.data(), b.data(), kN, kK, o);
+}
+
+json read_json(const std::string& path) {
+  std::ifstream f(path);
+  return json::parse(f);
+}
+
+void write_json(const std::string& path, const json& j) { std::ofstream(path) << j.dump(); }
+
+// Sets an environment variable for one scope.
+struct ScopedEnv {
+  std::string name;
+  std::optional<std::string> old;
+  ScopedEnv(const char* n, const char* value) : name(n) {
+    if (const char* o = std::getenv(n)) old = o;
+    if (value)
+      setenv(n, value, 1);
+    else
+      unsetenv(n);
+  }
+  ~ScopedEnv() {
+    if (old)
+      setenv(name.c_str(), old->c_str(), 1);
+    else
+      unsetenv(name.c_str());
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the GEMM tuning cache is written, read back, keyed by device, re-measured when deleted",
+          "[gemm][tuning]") {
+  const std::string path = test::temp_dir() + "/sub/tuning.json";
+  const std::string device = test::context().device().cache_key();
+  ops::TuningCache cache(path);
+
+  // A miss measures every candidate and writes one entry per M bucket under this device.
+  auto layer = prepare(&cache);
+  REQUIRE(std::filesystem::exists(path));
+  json doc = read_json(path);
+  CHECK(doc["format"] == "sigcl-tuning-1");
+  REQUIRE(doc["devices"].contains(device));
+  for (int b = 0; b < ops::kGemmBuckets; ++b) {
+    const json& e = doc["devices"][device][ops::detail::gemm_tuning_key(kN, kK, b)];
+    INFO(e.dump());
+    REQUIRE(e["variant"].is_string());
+    CHECK(ops::parse_variant(e["variant"], "entry") == layer.variant[b]);
+    CHECK(e["seconds"].size() >= 2);  // cpu and clblast run everywhere
+    CHECK(e["m"] == ops::gemm_bucket_representative(b));
+  }
+
+  // A hit is used as stored: plant a choice the measurement would not have made and a sentinel
+  // timing, and the layer follows the file without rewriting it.
+  const std::string large = ops::detail::gemm_tuning_key(kN, kK, 2);
+  const auto other = layer.variant[2] == ops::GemmVariant::clblast ? ops::GemmVariant::cpu
+                                                                   : ops::GemmVariant::clblast;
+  doc["devices"][device][large] = {{"variant", ops::variant_name(other)},
+                                   {"seconds", {{"cpu", 123.0}}}};
+  write_json(path, doc);
+  layer = prepare(&cache);
+  CHECK(layer.variant[2] == other);
+  CHECK(layer.variant_for(1576) == other);
+  CHECK(read_json(path) == doc);
+
+  // Keyed by device: another device's entries are neither used nor disturbed.
+  json foreign = doc;
+  foreign["devices"].erase(device);
+  foreign["devices"]["Other platform | Some GPU | 9.9"][large] = {{"variant", "tiled"}};
+  write_json(path, foreign);
+  layer = prepare(&cache);
+  doc = read_json(path);
+  CHECK(doc["devices"]["Other platform | Some GPU | 9.9"][large]["variant"] == "tiled");
+  REQUIRE(doc["devices"].contains(device));
+  CHECK(doc["devices"][device][large]["seconds"].size() >= 2);
+
+  // Deleted: measured again (the sentinel planted above is gone for good).
+  doc["devices"][device][large] = {{"variant", ops::variant_name(other)},
+                                   {"seconds", {{"cpu", 123.0}}}};
+  write_json(path, doc);
+  std::filesystem::remove(path);
+  layer = prepare(&cache);
+  REQUIRE(std::filesystem::exists(path));
+  const json again = read_json(path)["devices"][device][large];
+  CHECK(again["seconds"].value("cpu", 0.0) != 123.0);
+  CHECK(ops::parse_variant(again["variant"], "entry") == layer.variant[2]);
+
+  // A corrupt file counts as empty and is replaced.
+  std::ofstream(path) << "{ not json";
+  layer = prepare(&cache);
+  CHECK(read_json(path)["devices"].contains(device));
+}
+
+TEST_CASE("an unwritable tuning cache keeps its entries in memory", "[gemm][tuning]") {
+  const std::string dir = test::temp_dir();
+  std::ofstream(dir + "/file") << "x";  // a file where the cache folder should be
+  ops::TuningCache cache(dir + "/file/tuning.json");
+  const auto layer = prepare(&cache);
+  CHECK_FALSE(cache.persisted());
+  const auto e = cache.get(test::context().device().cache_key(),
+                           ops::detail::gemm_tuning_key(kN, kK, 0));
+  REQUIRE(e);
+  CHECK(ops::parse_variant((*e)["variant"], "entry") == layer.variant[0]);
+}
+
+TEST_CASE("the tuning cache lives in SIGCL_CACHE_DIR, XDG_CACHE_HOME/sigcl or ~/.cache/sigcl",
+          "[gemm][tuning]") {
+  ScopedEnv home("HOME", "/home/u");
+  {
+    ScopedEnv a("SIGCL_CACHE_DIR", "/c/s"), b("XDG_CACHE_HOME", "/c/x");
+    CHECK(ops::TuningCache::default_path() == "/c/s/tuning.json");
+  }
+  {
+    ScopedEnv a("SIGCL_CACHE_DIR", nullptr), b("XDG_CACHE_HOME", "/c/x");
+    CHECK(ops::TuningCache::default_path() == "/c/x/sigcl/tuning.json");
+  }
+  ScopedEnv a("SIGCL_CACHE_DIR", nullptr), b("XDG_CACHE_HOME", nullptr);
+  CHECK(ops::TuningCache::default_path() == "/home/u/.cache/sigcl/tuning.json");
+}
+
+TEST_CASE("each GEMM variant runs its own kernels; SIGCL_GEMM_VARIANT forces one",
+          "[gemm]") {
+  auto& ctx = test::context();
+  const int M = 30;
+  cl::Buffer x = ctx.upload(ops::random_floats(M * kK, 3));
+  cl::Buffer y = ctx.alloc(M * kN * sizeof(float));
+  const std::map<ops::GemmVariant, std::vector<std::string>> kernels = {
+      {ops::GemmVariant::cpu, {"gemm_cpu"}},
+      {ops::GemmVariant::tiled, {"gemm_tiled"}},
+      {ops::GemmVariant::clblast, {"gemm_clblast", "gemm_epilogue"}}};
+  for (const auto& [v, names] : kernels) {
+    ScopedEnv env("SIGCL_GEMM_VARIANT", ops::variant_name(v));
+    ops::TuningCache unused("");
+    const auto layer = prepare(&unused);
+    for (int b = 0; b < ops::kGemmBuckets; ++b) CHECK(layer.variant[b] == v);
+    CHECK(bool(layer.panels) == (v == ops::GemmVariant::cpu));  // only the layout it reads
+    CHECK(bool(layer.plain) == (v != ops::GemmVariant::cpu));
+    cl::Profiler prof;
+    ctx.set_profiler(&prof);
+    ops::linear(ctx, layer, x, y, M);
+    ctx.finish();
+    ctx.set_profiler(nullptr);
+    std::vector<std::string> seen;
+    for (const auto& [label, t] : prof.totals()) seen.push_back(label);
+    CHECK(seen == names);
+  }
+  ScopedEnv env("SIGCL_GEMM_VARIANT", "fast");
+  CHECK_THROWS_WITH(prepare(nullptr), Catch::Contains("SIGCL_GEMM_VARIANT") &&
+                                          Catch::Contains("fast"));
+}
+
+TEST_CASE("linear refuses views that overrun their buffers or alias", "[gemm]") {
+  auto& ctx = test::context();
+  const auto layer = prepare(nullptr, ops::GemmVariant::cpu);
+  cl::Buffer x = ctx.alloc(10 * kK * sizeof(float)), y = ctx.alloc(10 * kN * sizeof(float));
+  CHECK_THROWS_AS(ops::linear(ctx, layer, x, y, 11), InputError);  // 11 rows do not fit
+  CHECK_THROWS_AS(ops::linear(ctx, layer, x, y, 0), InputError);
+  ops::LinearArgs a = ops::LinearArgs::dense(4, x, y);
+  a.x.ld = kK - 1;
+  CHECK_THROWS_WITH(ops::linear(ctx, layer, a), Catch::Contains("ld"));
+  a = ops::LinearArgs::dense(4, x, y);
+  a.residual = {&y};
+  CHECK_THROWS_WITH(ops::linear(ctx, layer, a), Catch::Contains("alias"));
+  a = ops::LinearArgs::dense(4, x, x);
+  CHECK_THROWS_WITH(ops::linear(ctx, layer, a), Catch::Contains("alias"));
+  ops::linear(ctx, layer, x, y, 10);  // the largest M that fits runs
+}
