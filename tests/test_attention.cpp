@@ -17,10 +17,11 @@ TEST_CASE("attention refuses bad shapes and views", "[attention]") {
   a.tokens = L;
   a.heads = H;
   a.head_dim = hd;
-  a.qkv = &qkv;
-  a.out = &out;
+  a.qkv = {&qkv};
+  a.out = {&out};
   ctx.fill_zero(qkv);
   ops::attention(ctx, a);  // fits exactly
+  ctx.finish();
 
   auto bad = a;
   bad.windows = 3;  // one window more than the buffers hold
@@ -33,10 +34,10 @@ TEST_CASE("attention refuses bad shapes and views", "[attention]") {
   bad.head_dim = ops::kAttentionMaxHeadDim + 16;
   CHECK_THROWS_WITH(ops::attention(ctx, bad), Catch::Contains("head_dim"));
   bad = a;
-  bad.out = &qkv;
+  bad.out = {&qkv};
   CHECK_THROWS_WITH(ops::attention(ctx, bad), Catch::Contains("alias"));
   bad = a;
-  bad.out_ld = D - 1;
+  bad.out.ld = D - 1;
   CHECK_THROWS_WITH(ops::attention(ctx, bad), Catch::Contains("ld"));
   bad = a;
   bad.tokens = 0;

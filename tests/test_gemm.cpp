@@ -121,12 +121,20 @@ TEST_CASE("an unwritable tuning cache keeps its entries in memory", "[gemm][tuni
   const std::string dir = test::temp_dir();
   std::ofstream(dir + "/file") << "x";  // a file where the cache folder should be
   ops::TuningCache cache(dir + "/file/tuning.json");
-  const auto layer = prepare(&cache);
+  const json entry = {{"variant", "cpu"}};
+  cache.put("dev A", "key", entry);  // nothing thrown
   CHECK_FALSE(cache.persisted());
-  const auto e = cache.get(test::context().device().cache_key(),
-                           ops::detail::gemm_tuning_key(kN, kK, 0));
-  REQUIRE(e);
-  CHECK(ops::parse_variant((*e)["variant"], "entry") == layer.variant[0]);
+  CHECK(cache.get("dev A", "key") == entry);
+  CHECK_FALSE(cache.get("dev B", "key"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/file/tuning.json"));
+
+  // A writable one persists, and a second object on the same file reads it back.
+  const std::string path = test::temp_dir() + "/tuning.json";
+  ops::TuningCache a(path), b(path);
+  a.put("dev A", "key", entry);
+  CHECK(a.persisted());
+  CHECK(b.get("dev A", "key") == entry);
+  CHECK_FALSE(b.get("dev A", "other key"));
 }
 
 TEST_CASE("the tuning cache lives in SIGCL_CACHE_DIR, XDG_CACHE_HOME/sigcl or ~/.cache/sigcl",

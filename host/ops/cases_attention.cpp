@@ -43,12 +43,8 @@ struct AttentionFixture {
     a.tokens = spec.tokens;
     a.heads = spec.heads;
     a.head_dim = spec.head_dim;
-    a.qkv = &dqkv;
-    a.qkv_offset = qkv_off;
-    a.qkv_ld = ld_qkv;
-    a.out = &dout;
-    a.out_offset = out_off;
-    a.out_ld = ld_out;
+    a.qkv = {&dqkv, qkv_off, ld_qkv};
+    a.out = {&dout, out_off, ld_out};
     return a;
   }
 };

@@ -1,6 +1,5 @@
 #include "host/ops/gemm.h"
 
-#include <climits>
 #include <cstdlib>
 #include <vector>
 
@@ -28,22 +27,6 @@ std::vector<float> pack_panels(const float* W, int N, int K, int width) {
     for (int k = 0; k < K; ++k) p[base + std::size_t(k) * width] = W[std::size_t(n) * K + k];
   }
   return p;
-}
-
-void check_view(const MatrixView& v, const char* name, int rows, int cols) {
-  const std::string what = std::string("linear: ") + name;
-  if (!v.buffer || !*v.buffer) throw InputError(what + " has no buffer");
-  const long ld = v.ld ? v.ld : cols;
-  if (v.offset < 0 || ld < cols)
-    throw InputError(what + " needs offset ≥ 0 and ld ≥ " + std::to_string(cols) + ", got offset " +
-                     std::to_string(v.offset) + " ld " + std::to_string(ld));
-  const long long last = v.offset + (long long)(rows - 1) * ld + cols;  // one past, elements
-  if (last > (long long)(v.buffer->bytes() / sizeof(float)))
-    throw InputError(what + " [" + std::to_string(rows) + ", " + std::to_string(cols) +
-                     "] at offset " + std::to_string(v.offset) + " ld " + std::to_string(ld) +
-                     " overruns its buffer of " + std::to_string(v.buffer->bytes() / 4) +
-                     " floats");
-  if (last > INT_MAX) throw InputError(what + " spans more than 2^31 elements");
 }
 
 }  // namespace
@@ -123,15 +106,13 @@ PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, in
 void linear_with(cl::Context& ctx, GemmVariant variant, const PackedLinear& layer,
                  const LinearArgs& a) {
   if (a.M < 1) throw InputError("linear: M must be ≥ 1, got " + std::to_string(a.M));
-  check_view(a.x, "X", a.M, layer.K);
-  check_view(a.y, "Y", a.M, layer.N);
+  checked_ld(a.x, "linear: X", a.M, layer.K);
+  checked_ld(a.y, "linear: Y", a.M, layer.N);
   if (a.residual.buffer) {
-    check_view(a.residual, "residual", a.M, layer.N);
-    if (a.residual.buffer->get() == a.y.buffer->get())
-      throw InputError("linear: the residual must not alias Y");
+    checked_ld(a.residual, "linear: residual", a.M, layer.N);
+    if (same_buffer(a.residual, a.y)) throw InputError("linear: the residual must not alias Y");
   }
-  if (a.x.buffer->get() == a.y.buffer->get())
-    throw InputError("linear: Y must not alias X");
+  if (same_buffer(a.x, a.y)) throw InputError("linear: Y must not alias X");
   const cl::Buffer& weights = variant == GemmVariant::cpu ? layer.panels : layer.plain;
   if (!weights)
     throw RuntimeError(std::string("linear: the layer was not prepared for variant ") +

@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 
+#include "host/ops/gemm_view.h"
 #include "host/runtime/context.h"
 
 namespace sigcl::ops {
@@ -43,13 +44,6 @@ constexpr int kGemmBuckets = 3;
 int gemm_bucket(int M);                 // 0: M ≤ 32, 1: M ≤ 512, 2: larger
 int gemm_bucket_representative(int b);  // 16, 197, 1576 (one window of 197 tokens, eight)
 const char* gemm_bucket_name(int b);
-
-// A row-major matrix inside a buffer. ld = 0 means dense (ld = the matrix's width).
-struct MatrixView {
-  const cl::Buffer* buffer = nullptr;
-  long offset = 0;  // in elements
-  int ld = 0;
-};
 
 struct LinearArgs {
   int M = 0;
