@@ -25,7 +25,8 @@ TEST_CASE("attention refuses bad shapes and views", "[attention]") {
 
   auto bad = a;
   bad.windows = 3;  // one window more than the buffers hold
-  CHECK_THROWS_WITH(ops::attention(ctx, bad), Catch::Contains("qkv") && Catch::Contains("overruns"));
+  CHECK_THROWS_WITH(ops::attention(ctx, bad),
+                    Catch::Contains("qkv") && Catch::Contains("overruns"));
   bad = a;
   bad.head_dim = 8;
   bad.heads = 40;  // D = 320 > what qkv holds

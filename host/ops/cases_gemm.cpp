@@ -156,11 +156,10 @@ std::vector<OpCase> gemm_cases() {
   // The transformer layer (DESIGN §2, paper config) on 8 windows of 197 tokens: each candidate
   // and the tuned choice. Their tests compare 64 rows spread over M.
   const int transformer[4][2] = {{1536, 512}, {512, 512}, {1024, 512}, {512, 1024}};
+  const std::optional<GemmVariant> each[] = {std::nullopt, GemmVariant::cpu, GemmVariant::tiled,
+                                              GemmVariant::clblast};
   for (auto [n, k] : transformer)
-    for (std::optional<GemmVariant> v : {std::optional<GemmVariant>(), std::optional(GemmVariant::cpu),
-                                         std::optional(GemmVariant::tiled),
-                                         std::optional(GemmVariant::clblast)})
-      cases.push_back(make_case({1576, n, k, v, A::none, false, false, 64}));
+    for (auto v : each) cases.push_back(make_case({1576, n, k, v, A::none, false, false, 64}));
   // The tuned choice with the model's epilogues: QKV, out-projection + residual, FF1 + GELU,
   // FF2 + residual on one window, and the timestep MLP on one row.
   cases.push_back(make_case({197, 1536, 512, std::nullopt, A::none, false, false}));

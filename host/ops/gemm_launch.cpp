@@ -1,7 +1,6 @@
 #include "host/ops/gemm_launch.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <string>
 
 #include <clblast.h>
@@ -11,7 +10,7 @@
 namespace sigcl::ops::detail {
 namespace {
 
-constexpr int kCpuRows = 12;  // GEMM_MR: rows per register tile
+constexpr int kCpuRows = 12;     // GEMM_MR: rows per register tile
 constexpr int kTiledEdge = 64;   // Y tile edge of gemm_tiled.cl
 constexpr int kTiledLocal = 16;  // its work-group edge
 
@@ -42,11 +41,12 @@ struct CpuBlocking {
 };
 
 // Macro tiles of 96 rows × 8 panels (256 columns): the item's W panels (8·K·128 bytes, 512 KB
-// at K = 512) stay in L2 while its 8 row blocks pass, and items number ~100 for the transformer
-// shapes, plenty for the work-group scheduler to balance over the cores. Small problems split
-// further, down to one register tile per item, until there are 8 items per compute unit. K is
-// cut into near-equal blocks of at most 512 so a row block's slice of X (12 rows · 2 KB) stays in
-// L1; measured on PoCL, blocking K = 512 any finer only lost speed.
+// at K = 512) stay in L2 while its 8 row blocks pass, and the transformer shapes at M = 1576
+// give 34–102 items, plenty for PoCL to balance over the cores. (Measured: macro tiles from
+// 24 × 256 to 792 × 32 and local sizes 1–6 all land within noise of this; tiles of one register
+// tile lose ~10%.) Small problems split further, down to one register tile per item, until there
+// are 8 items per compute unit. K is cut into near-equal blocks of at most 512 so a row block's
+// slice of X (12 rows · 2 KB) stays in L1; blocking K = 512 any finer only lost speed.
 CpuBlocking cpu_blocking(const cl::DeviceInfo& device, int M, int N, int K, int panel_width) {
   const int row_blocks = (M + kCpuRows - 1) / kCpuRows;
   const int panels = (N + panel_width - 1) / panel_width;
