@@ -23,11 +23,10 @@ void check_op(const std::string& name) {
 }
 
 // The ops this file checks; the last test keeps it in step with the harness table.
-const std::vector<std::string> kOps = {"normalize", "denormalize",
-    // model and sampler ops (host/ops/cases_*.cpp of the kern branch)
-    "layernorm", "add_layernorm", "gelu", "silu", "film_concat", "token_row", "embedding",
-    "gather_rows", "copy_window_rows", "concat_cols", "conv1d", "noise_normal", "ddim_step",
-    "handshake", "jmi_blend"};
+const std::vector<std::string> kOps = {
+    "normalize", "denormalize", "gemm", "attention", "layernorm", "add_layernorm", "gelu",
+    "silu", "film_concat", "token_row", "embedding", "gather_rows", "copy_window_rows",
+    "concat_cols", "conv1d", "noise_normal", "ddim_step", "handshake", "jmi_blend"};
 
 }  // namespace
 
@@ -48,6 +47,8 @@ TEST_CASE("op noise_normal matches its reference", "[ops]") { check_op("noise_no
 TEST_CASE("op ddim_step matches its reference", "[ops]") { check_op("ddim_step"); }
 TEST_CASE("op handshake matches its reference", "[ops]") { check_op("handshake"); }
 TEST_CASE("op jmi_blend matches its reference", "[ops]") { check_op("jmi_blend"); }
+TEST_CASE("op gemm matches its reference", "[ops]") { check_op("gemm"); }
+TEST_CASE("op attention matches its reference", "[ops]") { check_op("attention"); }
 
 TEST_CASE("every op of the harness table has a test case here", "[ops]") {
   for (const auto& name : ops::op_names(ops::all_cases())) {

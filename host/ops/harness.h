@@ -46,6 +46,8 @@ std::vector<OpCase> noise_cases();
 std::vector<OpCase> ddim_cases();
 std::vector<OpCase> handshake_cases();
 std::vector<OpCase> jmi_cases();
+std::vector<OpCase> gemm_cases();
+std::vector<OpCase> attention_cases();
 
 // Distinct op names in all_cases(), in order of first appearance.
 std::vector<std::string> op_names(const std::vector<OpCase>& cases);
