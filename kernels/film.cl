@@ -27,10 +27,10 @@ __kernel void film_concat_rows(const int rows, const int N, const int dm, const 
 // Row 0 of each window: seq[b, 0, :] = temb[b · temb_stride] + gproj[b] + pe[0], where
 // temb_stride is 1 (a timestep embedding per window) or 0 (one shared by all windows).
 __kernel void token_rows(const int B, const int N, const int D, __global const float* temb,
-                         const int temb_stride, __global const float* gproj,
+                         const int temb_row, const int temb_stride, __global const float* gproj,
                          __global const float* pe, __global float* seq) {
   const int col = get_global_id(0), b = get_global_id(1);
   if (col >= D || b >= B) return;
-  const float e = temb[(size_t)b * temb_stride * D + col] + gproj[(size_t)b * D + col];
+  const float e = temb[((size_t)temb_row + (size_t)b * temb_stride) * D + col] + gproj[(size_t)b * D + col];
   seq[(size_t)b * (N + 1) * D + col] = e + pe[col];
 }

@@ -47,30 +47,34 @@ TEST_CASE("the cosine schedule telescopes to the closed form where beta is not c
   CHECK(ab.back() > 0);
 }
 
-TEST_CASE("DDIM coefficients: last step is clean, eta scales sigma, variance is preserved",
+TEST_CASE("DDIM iterations: last step is clean, eta scales sigma, the update is DDIM's",
           "[sampler]") {
   for (double eta : {0.0, 0.5, 1.0}) {
     const auto plan = sampler::ddim_plan(1000, 5, eta);
     REQUIRE(plan.size() == 5);
     CHECK(plan.front().timestep == 800);
+    CHECK(plan.front().index == 4);
     CHECK(plan.back().timestep == 0);
     CHECK(plan.back().alpha_bar_prev == 1.0);
-    CHECK(plan.back().sigma == 0.0);
-    for (std::size_t i = 0; i < plan.size(); ++i) {
-      const auto& c = plan[i];
-      INFO("eta " << eta << " iteration " << i);
-      CHECK(c.alpha_bar_prev + c.c_eps * c.c_eps + c.sigma * c.sigma == Approx(1.0));
-      if (eta == 0) CHECK(c.sigma == 0);
-      if (eta > 0 && i + 1 < plan.size()) {
-        CHECK(c.sigma > 0);
-        CHECK(c.noise_stream == static_cast<int>(i) + 1);
-      }
-      // A perfect x0 prediction recovers the noise exactly: eps = (x_t/√ab − x0)/√(1/ab − 1).
-      const double x0 = 0.3, eps = -1.2;
-      const double xt = std::sqrt(c.alpha_bar_t) * x0 + std::sqrt(1 - c.alpha_bar_t) * eps;
-      CHECK((xt * c.inv_sqrt_alpha_bar_t - x0) * c.inv_sqrt_recip_m1 == Approx(eps));
+    CHECK(plan.back().coefficients.sigma == 0.0);
+    for (std::size_t n = 0; n < plan.size(); ++n) {
+      const auto& it = plan[n];
+      const auto& c = it.coefficients;
+      INFO("eta " << eta << " iteration " << it.index);
+      CHECK(it.noise_stream == n + 1);
+      const double ab = it.alpha_bar_t, abp = it.alpha_bar_prev;
+      const double sigma = it.index > 0 ? eta * std::sqrt((1 - abp) / (1 - ab)) *
+                                              std::sqrt(1 - ab / abp)
+                                        : 0.0;
+      CHECK(c.sigma == Approx(sigma).margin(1e-12));
+      // docs/sampling.md's update, written out, against the coefficients the device uses.
+      const double x0 = 0.3, xt = -0.7, z = 0.4;
+      const double eps = (xt / std::sqrt(ab) - x0) / std::sqrt(1 / ab - 1);
+      const double want = std::sqrt(abp) * x0 + std::sqrt(1 - abp - sigma * sigma) * eps + sigma * z;
+      CHECK(c.c_x0 * x0 + c.c_xt * xt + c.sigma * z == Approx(want).margin(1e-12));
     }
   }
+  CHECK_THROWS_AS(sampler::ddim_plan(1000, 5, -1.0), InputError);
 }
 
 TEST_CASE("Double-Take plans windows per utterance and hands shake only inside one",

@@ -1,6 +1,7 @@
 #include "host/io/npy.h"
 
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
@@ -125,7 +126,7 @@ class HeaderParser {
 void parse_descr(const std::string& d, NpyArray& a, const std::string& origin) {
   auto refuse = [&](const std::string& why) {
     fail_input(origin, "dtype " + io::quoted(d) + " " + why +
-                           " (supported: <f4 <f8 <i4 <i8 |u1 |b1 <U)");
+                           " (supported: <f4 <f8 <i4 <i8 |u1 <u4 <u8 |b1 <U)");
   };
   if (d.size() < 2) refuse("is not supported");
   const char order = d[0];
@@ -137,6 +138,8 @@ void parse_descr(const std::string& d, NpyArray& a, const std::string& origin) {
   else if (kind == "i4") a.dtype = DType::i4, a.item_size = 4;
   else if (kind == "i8") a.dtype = DType::i8, a.item_size = 8;
   else if (kind == "u1") a.dtype = DType::u1, a.item_size = 1;
+  else if (kind == "u4") a.dtype = DType::u4, a.item_size = 4;
+  else if (kind == "u8") a.dtype = DType::u8, a.item_size = 8;
   else if (kind == "b1") a.dtype = DType::b1, a.item_size = 1;
   else if (kind[0] == 'U') {
     std::size_t n = 0;
@@ -195,6 +198,8 @@ std::vector<Out> convert(const NpyArray& a, bool integral_only) {
       case DType::i8: {
         const auto x = load_le<std::int64_t>(p + 8 * i);
         if constexpr (std::is_integral_v<Out>) {
+          if (std::is_unsigned_v<Out> && x < 0)
+            fail_input(a.origin, "element " + std::to_string(i) + " is negative");
           out[i] = static_cast<Out>(x);
           continue;
         }
@@ -202,12 +207,27 @@ std::vector<Out> convert(const NpyArray& a, bool integral_only) {
         break;
       }
       case DType::u1: v = p[i]; break;
+      case DType::u4: v = load_le<std::uint32_t>(p + 4 * i); break;
+      case DType::u8: {
+        const auto x = load_le<std::uint64_t>(p + 8 * i);
+        if constexpr (std::is_integral_v<Out>) {
+          if (std::is_signed_v<Out> && x > std::uint64_t(std::numeric_limits<std::int64_t>::max()))
+            fail_input(a.origin, "element " + std::to_string(i) + " exceeds the int64 range");
+          out[i] = static_cast<Out>(x);
+          continue;
+        }
+        v = static_cast<double>(x);
+        break;
+      }
       case DType::b1: v = p[i] != 0; break;
       case DType::unicode:
         fail_input(a.origin, "expected a numeric array, got strings (" + a.descr() + ")");
     }
     if (integral_only && !(std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9.2e18))
       fail_input(a.origin, "expected integers, element " + std::to_string(i) + " is " + number_text(v));
+    if (std::is_unsigned_v<Out> && v < 0)
+      fail_input(a.origin, "expected non-negative integers, element " + std::to_string(i) + " is " +
+                               number_text(v));
     out[i] = static_cast<Out>(v);
   }
   return out;
@@ -242,6 +262,8 @@ std::string NpyArray::descr() const {
     case DType::i4: return "<i4";
     case DType::i8: return "<i8";
     case DType::u1: return "|u1";
+    case DType::u4: return "<u4";
+    case DType::u8: return "<u8";
     case DType::b1: return "|b1";
     case DType::unicode: return "<U" + std::to_string(item_size / 4);
   }
@@ -257,6 +279,9 @@ std::string NpyArray::shape_text() const {
 std::vector<float> NpyArray::as_float32() const { return convert<float>(*this, false); }
 std::vector<double> NpyArray::as_float64() const { return convert<double>(*this, false); }
 std::vector<std::int64_t> NpyArray::as_int64() const { return convert<std::int64_t>(*this, true); }
+std::vector<std::uint64_t> NpyArray::as_uint64() const {
+  return convert<std::uint64_t>(*this, true);
+}
 
 std::string NpyArray::as_string() const {
   if (dtype != DType::unicode) fail_input(origin, "expected a string, got " + descr());

@@ -9,8 +9,9 @@
 
 namespace sigcl::io {
 
-// The dtypes sigcl reads and writes: numpy's '<f4' '<f8' '<i4' '<i8' '|u1' '|b1' '<U<n>'.
-enum class DType { f4, f8, i4, i8, u1, b1, unicode };
+// The dtypes sigcl reads and writes: numpy's '<f4' '<f8' '<i4' '<i8' '|u1' '<u4' '<u8' '|b1'
+// '<U<n>' (unsigned words: the sampler goldens store Philox seeds and keys as uint64/uint32).
+enum class DType { f4, f8, i4, i8, u1, u4, u8, b1, unicode };
 
 constexpr std::size_t kMaxNpyHeaderBytes = 1 << 16;               // numpy itself stays far below
 constexpr std::size_t kMaxNpyElements = std::size_t(1) << 28;     // 268M elements (1 GiB of f4)
@@ -33,6 +34,8 @@ struct NpyArray {
   std::vector<float> as_float32() const;
   std::vector<double> as_float64() const;
   std::vector<std::int64_t> as_int64() const;
+  // Non-negative integers up to 2^64 − 1 exactly (a 64-bit seed does not survive a double).
+  std::vector<std::uint64_t> as_uint64() const;
   // The one element of a '<U' array (0-d or one element) as UTF-8, trailing NULs dropped.
   std::string as_string() const;
   // One numeric element (0-d or one element), as BEAT2 stores `mocap_frame_rate`.

@@ -16,6 +16,7 @@ struct TagRequest {
   double word_end = 0;      // seconds (e_k)
   float lambda = 0.65f;     // λ_inj
   int blend = 10;           // B_blend
+  int id = 0;               // the caller's name for the tag (e.g. its index in the utterance)
 };
 
 struct Placement {

@@ -52,22 +52,24 @@ OpCase token_case(int B, int N, int D, bool shared) {
   return prepared_case("token_row", shape, {{"B", B}, {"N", N}, {"D", D}}, bytes, 0,
                        [=](cl::Context& ctx) {
     const std::size_t seq_n = std::size_t(B) * (N + 1) * D;
-    auto temb = random_floats(std::size_t(shared ? 1 : B) * D, 51);
+    // Shared: a table of 3 timestep rows of which row 2 is used, as the sampler picks one per step.
+    const int temb_row = shared ? 2 : 0;
+    auto temb = random_floats(std::size_t(shared ? 3 : B) * D, 51);
     auto gproj = random_floats(std::size_t(B) * D, 52), pe = random_floats(std::size_t(N + 1) * D, 53);
     auto bufs = device_buffers();
     for (auto* v : {&temb, &gproj, &pe}) bufs->push_back(ctx.upload(*v));
     bufs->push_back(ctx.upload(std::vector<float>(seq_n, kSentinel)));
     PreparedCase p;
-    p.run = [&ctx, bufs, B, N, D, shared] {
+    p.run = [&ctx, bufs, B, N, D, shared, temb_row] {
       auto& b = *bufs;
-      token_row(ctx, b[0], shared ? 0 : 1, b[1], b[2], b[3], B, N, D);
+      token_row(ctx, b[0], temb_row, shared ? 0 : 1, b[1], b[2], b[3], B, N, D);
     };
     p.check = [=, &ctx] {
       std::vector<float> ref(seq_n, kSentinel);
       for (int b = 0; b < B; ++b)
         for (int j = 0; j < D; ++j)
           ref[std::size_t(b) * (N + 1) * D + j] =
-              temb[std::size_t(shared ? 0 : b) * D + j] + gproj[std::size_t(b) * D + j] + pe[j];
+              temb[std::size_t(shared ? temb_row : b) * D + j] + gproj[std::size_t(b) * D + j] + pe[j];
       return relative_check(ctx.download<float>((*bufs)[3], seq_n), ref, 1e-6);
     };
     return p;

@@ -23,20 +23,22 @@ void film_concat(cl::Context& ctx, const cl::Buffer& h, const cl::Buffer& gamma_
   launch_cols_rows(ctx, k, D, rows);
 }
 
-void token_row(cl::Context& ctx, const cl::Buffer& temb, int temb_stride, const cl::Buffer& gproj,
-               const cl::Buffer& pe, const cl::Buffer& seq, int B, int N, int D) {
+void token_row(cl::Context& ctx, const cl::Buffer& temb, int temb_row, int temb_stride,
+               const cl::Buffer& gproj, const cl::Buffer& pe, const cl::Buffer& seq, int B, int N,
+               int D) {
   const char* op = "token_row";
   require_positive(op, "B", B);
   require(N >= 0, op, "N must be ≥ 0");
   require_positive(op, "D", D);
   require(temb_stride == 0 || temb_stride == 1, op,
           "temb_stride = " + std::to_string(temb_stride) + ", expected 0 (shared) or 1");
-  require_elements(op, "temb", temb, std::size_t(temb_stride ? B : 1) * D);
+  require(temb_row >= 0, op, "temb_row must be ≥ 0");
+  require_elements(op, "temb", temb, (std::size_t(temb_row) + (temb_stride ? B : 1)) * D);
   require_elements(op, "gproj", gproj, std::size_t(B) * D);
   require_elements(op, "pe", pe, D);
   require_elements(op, "seq", seq, std::size_t(B) * (N + 1) * D);
   cl::Kernel& k = ctx.cached_kernel("film.cl", "token_rows");
-  k.args(B, N, D, temb, temb_stride, gproj, pe, seq);
+  k.args(B, N, D, temb, temb_row, temb_stride, gproj, pe, seq);
   launch_cols_rows(ctx, k, D, B);
 }
 

@@ -14,9 +14,12 @@ void film_concat(cl::Context& ctx, const cl::Buffer& h, const cl::Buffer& gamma_
                  const cl::Buffer& c, const cl::Buffer& pe, const cl::Buffer& seq, int B, int N,
                  int d_motion, int d_cond);
 
-// Token rows: seq[b, 0, :] = temb[b · temb_stride] + gproj[b] + pe[0] for b < B. temb is
-// [B, D] with temb_stride 1, or [1, D] shared by every window with temb_stride 0; gproj [B, D].
-void token_row(cl::Context& ctx, const cl::Buffer& temb, int temb_stride, const cl::Buffer& gproj,
-               const cl::Buffer& pe, const cl::Buffer& seq, int B, int N, int D);
+// Token rows: seq[b, 0, :] = temb[temb_row + b · temb_stride] + gproj[b] + pe[0] for b < B.
+// temb holds rows of D: one per window (temb_stride 1), or one shared by every window
+// (temb_stride 0; the sampler keeps all K timestep embeddings and picks row temb_row per step);
+// gproj [B, D].
+void token_row(cl::Context& ctx, const cl::Buffer& temb, int temb_row, int temb_stride,
+               const cl::Buffer& gproj, const cl::Buffer& pe, const cl::Buffer& seq, int B, int N,
+               int D);
 
 }  // namespace sigcl::ops

@@ -131,6 +131,28 @@ void Context::launch(const Kernel& k, Range global, Range local, const std::stri
 
 void Context::finish() { SIGCL_CL(clFinish(queue_)); }
 
+void Context::when_done(std::function<void()> fn) {
+  cl_event marker = nullptr;
+  SIGCL_CL(clEnqueueMarkerWithWaitList(queue_, 0, nullptr, &marker));
+  auto* heap = new std::function<void()>(std::move(fn));
+  const cl_int err = clSetEventCallback(
+      marker, CL_COMPLETE,
+      [](cl_event ev, cl_int, void* data) {
+        auto* f = static_cast<std::function<void()>*>(data);
+        (*f)();
+        delete f;
+        clReleaseEvent(ev);
+      },
+      heap);
+  if (err != CL_SUCCESS) {
+    delete heap;
+    clReleaseEvent(marker);
+    throw_cl_error(err, "clSetEventCallback", __FILE__, __LINE__);
+  }
+  // Starts the work now rather than at the next blocking call.
+  clFlush(queue_);
+}
+
 void Context::set_profiler(Profiler* p) {
   if (p && !profiling_)
     throw RuntimeError("a profiler needs a context created with profiling enabled");

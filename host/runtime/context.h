@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -117,6 +118,9 @@ class Context {
   // the kernel name).
   void launch(const Kernel& k, Range global, Range local, const std::string& label = {});
   void finish();
+  // Calls `fn` (on an OpenCL runtime thread) once everything enqueued so far has completed,
+  // without blocking the host: progress reporting that costs no synchronisation.
+  void when_done(std::function<void()> fn);
 
   // Attach (or detach with nullptr) an event collector; needs profiling = true.
   void set_profiler(Profiler* p);

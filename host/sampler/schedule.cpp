@@ -53,24 +53,20 @@ std::vector<int> respaced_timesteps(int T, int K) {
   return out;
 }
 
-std::vector<DdimCoefficients> ddim_plan(int T, int K, double eta) {
+std::vector<Iteration> ddim_plan(int T, int K, double eta) {
+  if (!(eta >= 0)) throw InputError("eta must be ≥ 0, got " + std::to_string(eta));
   const auto alpha_bar = cosine_alpha_bar(T);
   const auto tau = respaced_timesteps(T, K);
-  std::vector<DdimCoefficients> plan;
+  std::vector<Iteration> plan;
   for (int i = K - 1; i >= 0; --i) {
-    DdimCoefficients c;
-    c.timestep = tau[i];
-    c.alpha_bar_t = alpha_bar[tau[i]];
-    c.alpha_bar_prev = i > 0 ? alpha_bar[tau[i - 1]] : 1.0;
-    c.sigma = i > 0 ? eta * std::sqrt((1 - c.alpha_bar_prev) / (1 - c.alpha_bar_t)) *
-                          std::sqrt(1 - c.alpha_bar_t / c.alpha_bar_prev)
-                    : 0.0;
-    c.sqrt_alpha_bar_prev = std::sqrt(c.alpha_bar_prev);
-    c.c_eps = std::sqrt(std::max(0.0, 1 - c.alpha_bar_prev - c.sigma * c.sigma));
-    c.inv_sqrt_alpha_bar_t = 1 / std::sqrt(c.alpha_bar_t);
-    c.inv_sqrt_recip_m1 = 1 / std::sqrt(1 / c.alpha_bar_t - 1);
-    c.noise_stream = c.sigma > 0 ? K - i : 0;
-    plan.push_back(c);
+    Iteration it;
+    it.index = i;
+    it.timestep = tau[i];
+    it.alpha_bar_t = alpha_bar[tau[i]];
+    it.alpha_bar_prev = i > 0 ? alpha_bar[tau[i - 1]] : 1.0;
+    it.coefficients = ops::ddim_coefficients(it.alpha_bar_t, it.alpha_bar_prev, i > 0 ? eta : 0.0);
+    it.noise_stream = static_cast<std::uint32_t>(K - i);
+    plan.push_back(it);
   }
   return plan;
 }

@@ -1,0 +1,40 @@
+// `sigcl forward`: one denoiser call on an .npz of the ONNX inputs, x0 written to an .npz.
+#include <iostream>
+
+#include "host/cli/commands.h"
+#include "host/io/npz.h"
+#include "host/model/forward.h"
+#include "model_io/model.h"
+
+namespace sigcl::cli {
+
+void add_forward_command(CLI::App& app) {
+  struct Options {
+    std::string model, inputs, out, device;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "forward", "One denoiser call: x_t, timestep, audio, text_tokens, global_embedding → x0");
+  cmd->add_option("--model,-m", o->model, "ONNX model")->required();
+  cmd->add_option("--inputs,-i", o->inputs,
+                  ".npz with x_t [B,N,C], timestep [B], audio [B,N·S], text_tokens [B,N], "
+                  "global_embedding [B,d_global]")
+      ->required();
+  cmd->add_option("--out,-o", o->out, ".npz to write, holding x0 [B,N,C]")->required();
+  add_device_option(*cmd, o->device);
+  cmd->callback([o] {
+    const model_io::Model model = model_io::load_model(o->model);
+    const auto inputs = model::read_forward_inputs(io::NpzReader::open(o->inputs), model.config);
+    cl::Context ctx(cl::select_device(o->device));
+    const model::Denoiser denoiser(ctx, model);
+    const auto x0 = model::forward(denoiser, inputs);
+    io::NpzWriter out;
+    out.add("x0", io::NpyArray::from_float32({std::size_t(inputs.batch),
+                                              std::size_t(inputs.frames),
+                                              std::size_t(model.config.feature_dim)},
+                                             x0));
+    out.write(o->out);
+  });
+}
+
+}  // namespace sigcl::cli

@@ -1,0 +1,60 @@
+#include "host/model/weights.h"
+
+#include <string>
+
+namespace sigcl::model {
+namespace {
+
+cl::Buffer upload_tensor(cl::Context& ctx, const model_io::Tensor& t) {
+  cl::Buffer b = ctx.alloc(t.bytes());
+  ctx.write(b, t.f32(), t.bytes());
+  return b;
+}
+
+// A torch Linear: weight [out, in], bias [out].
+ops::PackedLinear linear(cl::Context& ctx, const model_io::Model& m, const std::string& weight,
+                         const std::string& bias) {
+  const auto& w = m.tensor(weight);
+  return ops::prepare_linear(ctx, w.f32(), m.tensor(bias).f32(), static_cast<int>(w.shape[0]),
+                             static_cast<int>(w.shape[1]));
+}
+
+ops::PackedLinear linear(cl::Context& ctx, const model_io::Model& m, const std::string& prefix) {
+  return linear(ctx, m, prefix + ".weight", prefix + ".bias");
+}
+
+}  // namespace
+
+DeviceWeights upload_weights(cl::Context& ctx, const model_io::Model& m) {
+  DeviceWeights w;
+  w.motion_in = linear(ctx, m, "motion_in");
+  w.film_in = linear(ctx, m, "film.0");
+  w.film_out = linear(ctx, m, "film.2");
+  w.time_in = linear(ctx, m, "time_embed.0");
+  w.time_out = linear(ctx, m, "time_embed.2");
+  w.global_proj = linear(ctx, m, "global_proj");
+  w.motion_out = linear(ctx, m, "motion_out");
+  for (int l = 0; l < m.config.n_layers; ++l) {
+    const std::string p = "encoder.layers." + std::to_string(l) + ".";
+    EncoderLayerWeights layer;
+    layer.in_proj =
+        linear(ctx, m, p + "self_attn.in_proj_weight", p + "self_attn.in_proj_bias");
+    layer.out_proj = linear(ctx, m, p + "self_attn.out_proj");
+    layer.linear1 = linear(ctx, m, p + "linear1");
+    layer.linear2 = linear(ctx, m, p + "linear2");
+    layer.norm1_weight = upload_tensor(ctx, m.tensor(p + "norm1.weight"));
+    layer.norm1_bias = upload_tensor(ctx, m.tensor(p + "norm1.bias"));
+    layer.norm2_weight = upload_tensor(ctx, m.tensor(p + "norm2.weight"));
+    layer.norm2_bias = upload_tensor(ctx, m.tensor(p + "norm2.bias"));
+    w.layers.push_back(std::move(layer));
+  }
+  for (const auto& conv : m.audio_convs)
+    w.audio_convs.push_back({conv, upload_tensor(ctx, *conv.weight), upload_tensor(ctx, *conv.bias)});
+  w.text_emb = upload_tensor(ctx, m.tensor("text_emb.weight"));
+  w.pe = upload_tensor(ctx, m.tensor("pe"));
+  w.motion_mean = upload_tensor(ctx, m.tensor("motion_mean"));
+  w.motion_std = upload_tensor(ctx, m.tensor("motion_std"));
+  return w;
+}
+
+}  // namespace sigcl::model

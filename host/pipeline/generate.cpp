@@ -1,0 +1,261 @@
+#include "host/pipeline/generate.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "host/common/error.h"
+#include "host/io/atomic_file.h"
+#include "host/io/audio.h"
+#include "host/io/bvh.h"
+#include "host/io/embedding.h"
+#include "host/io/input_file.h"
+#include "host/io/motion_out.h"
+#include "host/io/tags.h"
+#include "host/io/vocabulary.h"
+
+namespace sigcl::pipeline {
+namespace {
+
+// A word may end a little after the audio (rounded timestamps); starting after it means the two
+// files are not the same speech.
+constexpr double kWordPastAudioSeconds = 0.5;
+
+struct BankGesture {
+  int index = -1;  // into Request::gestures
+  bool manual = false;
+  std::vector<std::string> active_joints;
+};
+
+std::vector<std::string> joint_list(const std::vector<std::uint8_t>& mask) {
+  std::vector<std::string> names;
+  for (int j = 0; j < motion::kJoints; ++j)
+    if (mask[j]) names.emplace_back(motion::joint_names()[j]);
+  return names;
+}
+
+// Loads a bank gesture once per request, with its manual or computed active-joint mask.
+class GestureCache {
+ public:
+  GestureCache(const io::GestureBank* bank, const GenerateOptions& o, Request& r)
+      : bank_(bank), options_(o), request_(r) {}
+
+  const BankGesture& get(const io::Gesture& g) {
+    auto it = cache_.find(g.path);
+    if (it != cache_.end()) return it->second;
+    const io::MotionClip clip = bank_->load_clip(g);
+    const jmi::ActiveMask mask = g.mask ? jmi::manual_mask(*g.mask, clip.rot6d, clip.n_frames)
+                                        : jmi::compute_active_mask(clip.rot6d, clip.n_frames,
+                                                                   options_.mask);
+    Gesture out;
+    out.name = g.name.empty() ? g.id : g.name;
+    out.frames = clip.n_frames;
+    out.rot6d = clip.rot6d;
+    out.mask.assign(mask.active.begin(), mask.active.end());
+    BankGesture entry;
+    entry.index = static_cast<int>(request_.gestures.size());
+    entry.manual = g.mask.has_value();
+    entry.active_joints = joint_list(out.mask);
+    request_.gestures.push_back(std::move(out));
+    return cache_.emplace(g.path, entry).first->second;
+  }
+
+ private:
+  const io::GestureBank* bank_;
+  const GenerateOptions& options_;
+  Request& request_;
+  std::map<std::string, BankGesture> cache_;
+};
+
+void check_words_fit_audio(const std::vector<io::Word>& words, double seconds,
+                           const std::string& origin) {
+  for (std::size_t i = 0; i < words.size(); ++i)
+    if (words[i].start > seconds + kWordPastAudioSeconds)
+      throw InputError(origin + ": word " + std::to_string(i) + " " + io::quoted(words[i].text) +
+                       " starts at " + io::number_text(words[i].start) +
+                       " s, after the audio ends (" + io::number_text(seconds) + " s)");
+}
+
+}  // namespace
+
+std::string summary_path(const std::string& npz_path) {
+  std::filesystem::path p(npz_path);
+  return p.replace_extension(".json").string();
+}
+
+void check_output_paths(const std::vector<UtteranceFiles>& files) {
+  std::vector<std::string> seen;
+  for (const auto& f : files) {
+    for (const std::string& path : {f.out, f.bvh, f.out.empty() ? "" : summary_path(f.out)}) {
+      if (path.empty()) continue;
+      const std::filesystem::path p(path);
+      const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+      std::error_code ec;
+      if (std::filesystem::is_directory(p, ec))
+        throw InputError(path + ": is a folder, expected a file to write");
+      if (!std::filesystem::is_directory(dir, ec))
+        throw InputError(path + ": the folder " + dir.string() + " does not exist");
+      if (::access(dir.c_str(), W_OK) != 0)
+        throw InputError(path + ": the folder " + dir.string() + " is not writable");
+      if (std::find(seen.begin(), seen.end(), path) != seen.end())
+        throw InputError(path + ": written twice by one request");
+      seen.push_back(path);
+    }
+    if (f.out.empty()) throw InputError(f.where + ": no output .npz given");
+  }
+}
+
+PreparedRequest prepare_request(const model_io::Model& model,
+                                const std::vector<UtteranceFiles>& files,
+                                const GenerateOptions& o) {
+  const auto& cfg = model.config;
+  jmi::validate(o.mask);
+  PreparedRequest prepared;
+  Request& r = prepared.request;
+  r.steps = o.steps;
+  r.eta = o.eta;
+  r.seed = o.seed;
+  r.mode = o.mode;
+  r.lambda = o.lambda;
+  r.blend = o.blend;
+
+  std::optional<io::GestureBank> bank;
+  if (!o.bank.empty()) bank = io::GestureBank::load(o.bank);
+  GestureCache gestures(bank ? &*bank : nullptr, o, r);
+  const io::Vocabulary vocab(model.vocab);
+
+  for (std::size_t u = 0; u < files.size(); ++u) {
+    const UtteranceFiles& f = files[u];
+    PreparedUtterance pu;
+    pu.files = f;
+    const io::Audio audio = io::load_audio(f.audio, cfg.audio_sample_rate);
+    if (audio.samples.empty()) throw InputError(f.audio + ": the audio holds no samples");
+    pu.audio_seconds = double(audio.samples.size()) / cfg.audio_sample_rate;
+    pu.source_rate = audio.source_rate;
+    pu.source_channels = audio.source_channels;
+    pu.words = io::load_words(f.words);
+    check_words_fit_audio(pu.words, pu.audio_seconds, f.words);
+
+    Utterance ut;
+    ut.frames = static_cast<int>((audio.samples.size() + cfg.samples_per_frame - 1) /
+                                 cfg.samples_per_frame);
+    ut.audio = audio.samples;
+    for (auto t : io::frame_tokens(pu.words, vocab, ut.frames, cfg.fps))
+      ut.tokens.push_back(static_cast<std::int32_t>(t));
+    if (!f.global_embedding.empty())
+      ut.global_embedding = io::load_global_embedding(f.global_embedding, cfg.d_global);
+    ut.id = f.utterance_id.value_or(static_cast<std::uint32_t>(u));
+
+    std::vector<io::Tag> tags;
+    if (!f.tags.empty() && !f.tagged_transcript.empty())
+      throw InputError(f.where + ": give tags as JSON or as a tagged transcript, not both");
+    if (!f.tags.empty()) tags = io::parse_tags_json(io::read_input_file(f.tags), f.tags, pu.words.size());
+    if (!f.tagged_transcript.empty())
+      tags = io::parse_tagged_transcript(io::read_input_file(f.tagged_transcript),
+                                         f.tagged_transcript, pu.words);
+    if (!tags.empty() && !bank)
+      throw InputError(f.where + ": gesture tags need a gesture bank (--bank DIR)");
+    for (const auto& tag : tags) {
+      const io::Gesture& g = bank->find(tag.gesture, tag.where);
+      const BankGesture& entry = gestures.get(g);
+      InjectedGesture inj;
+      inj.gesture_id = g.id;
+      inj.gesture_name = g.name;
+      inj.tag_where = tag.where;
+      inj.manual_mask = entry.manual;
+      inj.active_joints = entry.active_joints;
+      if (tag.word) {
+        inj.word_index = tag.word;
+        inj.word = pu.words[*tag.word].text;
+        inj.start = pu.words[*tag.word].start;
+        inj.end = pu.words[*tag.word].end;
+      } else {
+        inj.start = inj.end = *tag.time;
+        if (!(inj.start >= 0 && inj.start <= pu.audio_seconds + kWordPastAudioSeconds))
+          throw InputError(tag.where + ": time " + io::number_text(inj.start) +
+                           " s is outside the audio (" + io::number_text(pu.audio_seconds) + " s)");
+      }
+      ut.tags.push_back({entry.index, inj.start, inj.end});
+      pu.injected.push_back(inj);
+    }
+    r.utterances.push_back(std::move(ut));
+    prepared.utterances.push_back(std::move(pu));
+  }
+  return prepared;
+}
+
+std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Result& result,
+                                       const motion::RestSkeleton& skeleton, const RunInfo& info) {
+  std::vector<std::string> written;
+  for (std::size_t u = 0; u < prepared.utterances.size(); ++u) {
+    const auto& pu = prepared.utterances[u];
+    const auto& out = result.utterances[u];
+    const int L = prepared.request.utterances[u].frames;
+    const motion::PoseTrack track = io::features_to_pose_track(out.motion, L);
+    io::write_beat2_npz(pu.files.out, track);
+    written.push_back(pu.files.out);
+    if (!pu.files.bvh.empty()) {
+      io::write_bvh(pu.files.bvh, skeleton, track, motion::kFps);
+      written.push_back(pu.files.bvh);
+    }
+
+    nlohmann::json gestures = nlohmann::json::array();
+    for (std::size_t i = 0; i < pu.injected.size(); ++i) {
+      const auto& inj = pu.injected[i];
+      nlohmann::json g = {{"gesture_id", inj.gesture_id},
+                          {"gesture_name", inj.gesture_name},
+                          {"tag", inj.tag_where},
+                          {"active_joints", inj.active_joints},
+                          {"manual_mask", inj.manual_mask},
+                          {"centre_seconds", 0.5 * (inj.start + inj.end)}};
+      if (inj.word_index) {
+        g["word_index"] = *inj.word_index;
+        g["word"] = inj.word;
+      }
+      for (const auto& pl : out.placements) {
+        if (pl.tag.id != static_cast<int>(i)) continue;
+        g["frames"] = {pl.begin, pl.end};
+        g["clip_start_frame"] = pl.s_star;
+        g["applied"] = !pl.empty() && info.options.mode != JmiMode::none;
+        break;
+      }
+      gestures.push_back(g);
+    }
+    const auto& t = result.timings;
+    const nlohmann::json summary = {
+        {"model", info.model_path},
+        {"untrained", info.untrained},
+        {"device", info.device},
+        {"audio", pu.files.audio},
+        {"words", pu.files.words},
+        {"audio_seconds", pu.audio_seconds},
+        {"frames", L},
+        {"fps", motion::kFps},
+        {"steps", info.options.steps},
+        {"eta", info.options.eta},
+        {"seed", info.options.seed},
+        {"utterance_id", prepared.request.utterances[u].id},
+        {"jmi_mode", sampler::jmi_mode_name(info.options.mode)},
+        {"lambda", std::round(double(info.options.lambda) * 1e6) / 1e6},
+        {"blend", info.options.blend},
+        {"windows", result.plan.window_count[u]},
+        {"batch_windows", result.windows_count},
+        {"timings_seconds",
+         {{"prepare", t.prepare_seconds},
+          {"condition", t.condition_seconds},
+          {"sample", t.sample_seconds},
+          {"readback", t.readback_seconds},
+          {"total", t.total()}}},
+        {"outputs", {{"npz", pu.files.out}, {"bvh", pu.files.bvh}}},
+        {"gestures", gestures}};
+    const std::string json_path = summary_path(pu.files.out);
+    io::write_file_atomic(json_path, summary.dump(2) + "\n");
+    written.push_back(json_path);
+  }
+  return written;
+}
+
+}  // namespace sigcl::pipeline

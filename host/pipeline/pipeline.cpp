@@ -1,0 +1,235 @@
+#include "host/pipeline/pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "host/common/error.h"
+#include "host/motion/skeleton.h"
+
+namespace sigcl::pipeline {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+std::vector<float> tensor_values(const model_io::Model& m, const char* name) {
+  const auto& t = m.tensor(name);
+  return std::vector<float>(t.f32(), t.f32() + t.numel());
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InputError(what);
+}
+
+bool all_finite(const std::vector<float>& v) {
+  for (float x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+void validate(const Request& r, const model_io::Config& cfg) {
+  require(!r.utterances.empty(), "a request needs at least one utterance");
+  require(r.steps >= 1 && r.steps <= cfg.diffusion_steps,
+          "steps must be in [1, " + std::to_string(cfg.diffusion_steps) + "], got " +
+              std::to_string(r.steps));
+  require(r.eta >= 0 && std::isfinite(r.eta), "eta must be ≥ 0, got " + std::to_string(r.eta));
+  require(r.lambda >= 0 && r.lambda <= 1, "lambda must be in [0, 1], got " + std::to_string(r.lambda));
+  require(r.blend >= 0, "blend must be ≥ 0 frames, got " + std::to_string(r.blend));
+  for (std::size_t g = 0; g < r.gestures.size(); ++g) {
+    const auto& gs = r.gestures[g];
+    const std::string name = "gesture " + std::to_string(g) + " (" + gs.name + ")";
+    require(gs.frames >= 1, name + " has no frames");
+    require(gs.rot6d.size() == std::size_t(gs.frames) * motion::kRotChannels,
+            name + " has " + std::to_string(gs.rot6d.size()) + " rot6d values, expected " +
+                std::to_string(gs.frames) + " × " + std::to_string(motion::kRotChannels));
+    require(all_finite(gs.rot6d), name + " has non-finite values");
+    require(gs.mask.size() == std::size_t(motion::kJoints),
+            name + " has a mask of " + std::to_string(gs.mask.size()) + " joints, expected " +
+                std::to_string(motion::kJoints));
+  }
+  for (std::size_t u = 0; u < r.utterances.size(); ++u) {
+    const auto& ut = r.utterances[u];
+    const std::string name = "utterance " + std::to_string(u);
+    require(ut.frames >= 1, name + " has no frames");
+    require(ut.tokens.size() == std::size_t(ut.frames),
+            name + " has " + std::to_string(ut.tokens.size()) + " frame tokens for " +
+                std::to_string(ut.frames) + " frames");
+    for (auto t : ut.tokens)
+      require(t >= 0 && t < cfg.vocab_size, name + " has token id " + std::to_string(t) +
+                                                " outside the vocabulary of " +
+                                                std::to_string(cfg.vocab_size));
+    require(ut.global_embedding.empty() || ut.global_embedding.size() == std::size_t(cfg.d_global),
+            name + " has a global embedding of " + std::to_string(ut.global_embedding.size()) +
+                " values, expected " + std::to_string(cfg.d_global));
+    require(all_finite(ut.audio) && all_finite(ut.global_embedding),
+            name + " has non-finite audio or embedding values");
+    for (const auto& tag : ut.tags) {
+      require(tag.gesture >= 0 && tag.gesture < static_cast<int>(r.gestures.size()),
+              name + " tags gesture " + std::to_string(tag.gesture) + " of " +
+                  std::to_string(r.gestures.size()));
+      require(std::isfinite(tag.start) && std::isfinite(tag.end) && tag.start <= tag.end,
+              name + " has a tag with an invalid time interval");
+    }
+  }
+}
+
+// Per-window conditioning on the host: audio samples, frame tokens and the global embedding of
+// the frames each window covers, silence / PAD / zeros past the utterance's end.
+struct WindowInputs {
+  std::vector<float> audio;            // [B, W·S]
+  std::vector<std::int32_t> tokens;    // [B, W]
+  std::vector<float> global;           // [B, d_global]
+  std::vector<std::int32_t> window_index, utterance_id;  // [B]
+  std::vector<std::int32_t> pairs;     // [P, 2]
+};
+
+WindowInputs window_inputs(const Request& r, const sampler::WindowPlan& plan,
+                           const model_io::Config& cfg) {
+  const int B = plan.batch(), W = plan.window, S = cfg.samples_per_frame;
+  WindowInputs in;
+  in.audio.assign(std::size_t(B) * W * S, 0.0f);
+  in.tokens.assign(std::size_t(B) * W, 0);
+  in.global.assign(std::size_t(B) * cfg.d_global, 0.0f);
+  for (int b = 0; b < B; ++b) {
+    const auto& slot = plan.slots[b];
+    const auto& ut = r.utterances[slot.utterance];
+    const std::size_t first = std::size_t(slot.start) * S;
+    const std::size_t audio_end = std::min(ut.audio.size(), std::size_t(ut.frames) * S);
+    for (std::size_t i = 0; i < std::size_t(W) * S && first + i < audio_end; ++i)
+      in.audio[std::size_t(b) * W * S + i] = ut.audio[first + i];
+    for (int f = 0; f < W && slot.start + f < ut.frames; ++f)
+      in.tokens[std::size_t(b) * W + f] = ut.tokens[slot.start + f];
+    std::copy(ut.global_embedding.begin(), ut.global_embedding.end(),
+              in.global.begin() + std::size_t(b) * cfg.d_global);
+    in.window_index.push_back(slot.k);
+    in.utterance_id.push_back(static_cast<std::int32_t>(slot.utterance_id));
+  }
+  for (const auto& [prev, next] : plan.handshakes) {
+    in.pairs.push_back(prev);
+    in.pairs.push_back(next);
+  }
+  return in;
+}
+
+}  // namespace
+
+Pipeline::Pipeline(cl::Context& ctx, const model_io::Model& model)
+    : mean_(tensor_values(model, "motion_mean")),
+      std_(tensor_values(model, "motion_std")),
+      denoiser_(ctx, model) {}
+
+Result Pipeline::run(const Request& r, const std::function<void(int, int)>& progress) const {
+  const auto& cfg = config();
+  cl::Context& ctx = denoiser_.context();
+  validate(r, cfg);
+  const int C = cfg.feature_dim, W = cfg.window;
+  Result result;
+  result.steps = r.steps;
+
+  auto t0 = clock_type::now();
+  std::vector<int> lengths;
+  std::vector<std::uint32_t> ids;
+  for (const auto& u : r.utterances) {
+    lengths.push_back(u.frames);
+    ids.push_back(u.id);
+  }
+  const sampler::WindowPlan plan = sampler::plan_windows(lengths, ids, W, cfg.overlap);
+  const int B = plan.batch();
+  result.windows_count = B;
+  const WindowInputs in = window_inputs(r, plan, cfg);
+
+  // JMI: place every tag, then describe the crops per window for the device blend.
+  std::vector<jmi::TagRequest> tag_requests;
+  for (std::size_t u = 0; u < r.utterances.size(); ++u)
+    for (std::size_t i = 0; i < r.utterances[u].tags.size(); ++i) {
+      const auto& t = r.utterances[u].tags[i];
+      tag_requests.push_back({static_cast<int>(u), t.gesture, r.gestures[t.gesture].frames,
+                              t.start, t.end, r.lambda, r.blend, static_cast<int>(i)});
+    }
+  const auto placements = jmi::place_tags(tag_requests, lengths, cfg.fps);
+  result.utterances.resize(r.utterances.size());
+  for (const auto& p : placements) result.utterances[p.tag.utterance].placements.push_back(p);
+
+  std::unique_ptr<ops::JmiDevicePlan> jmi_plan;
+  if (r.mode != JmiMode::none && !placements.empty()) {
+    ops::JmiPlanBuilder builder(B, W);
+    std::vector<int> clip_of(r.gestures.size()), mask_of(r.gestures.size());
+    const std::vector<float> all_joints(motion::kJoints, 1.0f);
+    const int shared_mask = r.mode == JmiMode::all_joints ? builder.add_mask(all_joints) : -1;
+    for (std::size_t g = 0; g < r.gestures.size(); ++g) {
+      const auto& gs = r.gestures[g];
+      std::vector<float> g_norm(gs.rot6d.size());
+      for (std::size_t i = 0; i < g_norm.size(); ++i) {
+        const std::size_t c = i % motion::kRotChannels;
+        g_norm[i] = (gs.rot6d[i] - mean_[c]) / std_[c];
+      }
+      clip_of[g] = builder.add_clip(g_norm, gs.frames, r.blend);
+      mask_of[g] = shared_mask >= 0
+                       ? shared_mask
+                       : builder.add_mask(std::vector<float>(gs.mask.begin(), gs.mask.end()));
+    }
+    for (const auto& p : placements)
+      for (int b = 0; b < B; ++b)
+        if (plan.slots[b].utterance == p.tag.utterance)
+          builder.add_tag(b, plan.slots[b].start, lengths[p.tag.utterance], p.s_star, p.e_star,
+                          clip_of[p.tag.clip], mask_of[p.tag.clip], p.tag.lambda);
+    jmi_plan = std::make_unique<ops::JmiDevicePlan>(ops::upload_jmi_plan(ctx, builder.build()));
+  }
+
+  sampler::SamplingState state;
+  state.windows = &plan;
+  state.iterations = sampler::ddim_plan(cfg.diffusion_steps, r.steps, r.eta);
+  state.seed = r.seed;
+  state.window_index = ctx.upload(in.window_index);
+  state.utterance_id = ctx.upload(in.utterance_id);
+  state.handshake_pairs = ctx.upload(in.pairs.empty() ? std::vector<std::int32_t>{0, 0} : in.pairs);
+  state.jmi = jmi_plan.get();
+  state.mode = r.mode;
+  const cl::Buffer audio = ctx.upload(in.audio), tokens = ctx.upload(in.tokens),
+                   global = ctx.upload(in.global);
+  ctx.finish();
+  result.timings.prepare_seconds = seconds_since(t0);
+
+  t0 = clock_type::now();
+  const model::Conditioning cond = denoiser_.condition(audio, tokens, global, B, W);
+  state.conditioning = &cond;
+  std::vector<int> timesteps;
+  for (const auto& it : state.iterations) timesteps.push_back(it.timestep);
+  state.timesteps = denoiser_.embed_timesteps(timesteps);
+  model::Workspace ws = denoiser_.workspace(B, W);
+  const cl::Buffer x = ctx.alloc(std::size_t(B) * W * C * sizeof(float));
+  ctx.finish();
+  result.timings.condition_seconds = seconds_since(t0);
+
+  t0 = clock_type::now();
+  sampler::sample(denoiser_, state, x, ws, progress);
+  ctx.finish();
+  result.timings.sample_seconds = seconds_since(t0);
+
+  t0 = clock_type::now();
+  result.windows = ctx.download<float>(x, std::size_t(B) * W * C);
+  const auto& windows = result.windows;
+  for (std::size_t u = 0; u < r.utterances.size(); ++u) {
+    auto& out = result.utterances[u];
+    const int L = lengths[u];
+    out.normalized.resize(std::size_t(L) * C);
+    out.motion.resize(std::size_t(L) * C);
+    for (int g = 0; g < L; ++g) {
+      const auto [slot, local] = sampler::unfold_source(plan, static_cast<int>(u), g);
+      const float* src = windows.data() + (std::size_t(slot) * W + local) * C;
+      for (int c = 0; c < C; ++c) {
+        out.normalized[std::size_t(g) * C + c] = src[c];
+        out.motion[std::size_t(g) * C + c] = src[c] * std_[c] + mean_[c];
+      }
+    }
+  }
+  result.timings.readback_seconds = seconds_since(t0);
+  result.plan = plan;
+  return result;
+}
+
+}  // namespace sigcl::pipeline

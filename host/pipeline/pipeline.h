@@ -1,0 +1,97 @@
+#pragma once
+// The C++ API of sigcl: a pipeline built from a model and a device that turns a batch of
+// requests (conditions, gesture tags and clips, steps, η, seed, JMI mode) into motions. All
+// windows of all utterances of a request run as one device batch (Double-Take).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "host/jmi/plan.h"
+#include "host/model/denoiser.h"
+#include "host/sampler/sampler.h"
+
+namespace sigcl::pipeline {
+
+using sampler::JmiMode;
+
+// One gesture clip of a request (DESIGN §4), already at 30 FPS.
+struct Gesture {
+  std::string name;
+  int frames = 0;                  // N_m
+  std::vector<float> rot6d;        // [N_m, 6J] raw (un-normalised) rot6d
+  std::vector<std::uint8_t> mask;  // [J] active joints (computed or manual), 0/1
+};
+
+// A gesture placed on a word [start, end] (seconds); a tag given by a time has start = end.
+struct GestureTag {
+  int gesture = 0;  // index into Request::gestures
+  double start = 0, end = 0;
+};
+
+struct Utterance {
+  int frames = 0;                         // L
+  std::vector<float> audio;               // at the model's rate; past its end: silence
+  std::vector<std::int32_t> tokens;       // [L] frame tokens (PAD past the end)
+  std::vector<float> global_embedding;    // [d_global], or empty for zeros
+  std::uint32_t id = 0;                   // the noise key's utterance word
+  std::vector<GestureTag> tags;
+};
+
+struct Request {
+  std::vector<Utterance> utterances;
+  std::vector<Gesture> gestures;
+  int steps = 20;  // K
+  double eta = 0;
+  std::uint64_t seed = 0;
+  JmiMode mode = JmiMode::jmi;
+  float lambda = 0.65f;  // λ_inj
+  int blend = 10;        // B_blend
+};
+
+struct Timings {
+  double prepare_seconds = 0;   // host windows, uploads, JMI plan
+  double condition_seconds = 0; // audio encoder, embeddings, FiLM, timestep embeddings
+  double sample_seconds = 0;    // every DDIM iteration
+  double readback_seconds = 0;  // the one copy back, unfold, denormalise
+  double total() const {
+    return prepare_seconds + condition_seconds + sample_seconds + readback_seconds;
+  }
+};
+
+struct UtteranceResult {
+  std::vector<float> normalized;  // [L, C], the final sample in model units
+  std::vector<float> motion;      // [L, C], denormalised: x·std + mean
+  // This utterance's tags in application order; tag.id is the tag's index in Utterance::tags.
+  std::vector<jmi::Placement> placements;
+};
+
+struct Result {
+  std::vector<UtteranceResult> utterances;
+  sampler::WindowPlan plan;    // which window of which utterance each batch entry is
+  std::vector<float> windows;  // [B, W, C] the final sample of every window, normalised
+  int windows_count = 0;       // B, the device batch
+  int steps = 0;
+  Timings timings;
+};
+
+class Pipeline {
+ public:
+  Pipeline(cl::Context& ctx, const model_io::Model& model);
+
+  // Throws InputError for requests that do not fit the model (naming the field).
+  // `progress(done, total)` reports DDIM iterations as the device completes them.
+  Result run(const Request& request,
+             const std::function<void(int, int)>& progress = {}) const;
+
+  const model::Denoiser& denoiser() const { return denoiser_; }
+  const model_io::Config& config() const { return denoiser_.config(); }
+  const std::vector<float>& motion_mean() const { return mean_; }
+  const std::vector<float>& motion_std() const { return std_; }
+
+ private:
+  std::vector<float> mean_, std_;  // motion_mean / motion_std on the host, for JMI clips and output
+  model::Denoiser denoiser_;
+};
+
+}  // namespace sigcl::pipeline
