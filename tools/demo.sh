@@ -1,8 +1,22 @@
 #!/usr/bin/env bash
-# README command 1: installs what is missing, builds, and runs sigcl's main job on its built-in
-# default.
+# README command 1: installs what is missing, builds, creates the default model (the paper
+# config with random weights, marked untrained) and generates gestures for the shipped demo:
+# a short speech recording, its TextGrid and one gesture clip injected by JMI on one tag.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/tools/build.sh"
-"$root/build/sigcl" devices
+
+model="$root/build/models/signature-paper-untrained.onnx"
+if [ ! -f "$model" ]; then
+  mkdir -p "$(dirname "$model")"
+  echo "sigcl demo: creating the default model (paper config, random weights): $model"
+  /usr/bin/python3 "$root/tools/export_onnx.py" --config paper --seed 0 --out "$model"
+fi
+
+out="$root/out/demo"
+mkdir -p "$out"
 "$root/build/sigcl" selftest
+"$root/build/sigcl" generate --model "$model" \
+  --audio "$root/demo/speech.wav" --words "$root/demo/speech.TextGrid" \
+  --tags "$root/demo/tags.json" --bank "$root/demo/bank" \
+  --out "$out/demo.npz" --bvh "$out/demo.bvh"
