@@ -11,14 +11,15 @@ void gather_rows(cl::Context& ctx, const cl::Buffer& table, int V, int D, const 
   require_positive(op, "D", D);
   if (out_ld == 0) out_ld = D;
   require(n >= 0 && ids_offset >= 0 && out_offset >= 0, op, "n and offsets must be ≥ 0");
-  require(out_ld >= D, op, "out_ld = " + std::to_string(out_ld) + ", expected ≥ D = " + std::to_string(D));
+  require(out_ld >= D, op,
+          "out_ld = " + std::to_string(out_ld) + ", expected ≥ D = " + std::to_string(D));
   require_elements(op, "table", table, std::size_t(V) * D);
   require_elements(op, "ids", ids, std::size_t(ids_offset) + n, sizeof(cl_int));
   if (n == 0) return;
   require_elements(op, "out", out, std::size_t(out_offset) + std::size_t(n - 1) * out_ld + D);
   cl::Kernel& k = ctx.cached_kernel("embedding.cl", "gather_rows");
   k.args(n, D, V, table, ids, ids_offset, out, out_offset, out_ld);
-  launch_cols_rows(ctx, k, D, n);
+  ctx.launch(k, cl::Range((std::size_t(D) + 15) / 16, n), cl::Range(8, 1));  // 16 columns per item
 }
 
 void embedding(cl::Context& ctx, const cl::Buffer& table, int V, int D, const cl::Buffer& ids,

@@ -19,10 +19,6 @@ void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, s
     ctx.launch(k, cl::Range(cols, rows, planes), cl::Range(l, 1, 1));
 }
 
-void launch_elements(cl::Context& ctx, const cl::Kernel& k, std::size_t n) {
-  ctx.launch(k, cl::Range(n), cl::Range(256));
-}
-
 void require(bool ok, const char* op, const std::string& what) {
   if (!ok) throw InputError(std::string(op) + ": " + what);
 }
@@ -35,8 +31,8 @@ void require_elements(const char* op, const char* field, const cl::Buffer& buffe
                       std::size_t count, std::size_t element_bytes) {
   const std::size_t need = count * element_bytes;
   require(buffer && buffer.bytes() >= need, op,
-          std::string(field) + " holds " + std::to_string(buffer.bytes()) + " bytes, expected at least " +
-              std::to_string(need));
+          std::string(field) + " holds " + std::to_string(buffer.bytes()) +
+              " bytes, expected at least " + std::to_string(need));
 }
 
 }  // namespace sigcl::ops
