@@ -128,9 +128,10 @@ TEST_CASE("after the last step the handshake regions of consecutive windows agre
   r.steps = 3;
   const auto res = tiny_pipeline().run(r);
   const int W = res.plan.window, H = res.plan.overlap, C = motion::kFeatures;
-  REQUIRE_FALSE(res.plan.handshakes.empty());
-  for (const auto& [prev, next] : res.plan.handshakes)
-    for (int i = 0; i < H; ++i)
+  const auto pairs = res.plan.handshake_pairs();
+  REQUIRE_FALSE(pairs.empty());
+  for (std::size_t p = 0; p < pairs.size(); p += 2)
+    for (int i = 0, prev = pairs[p], next = pairs[p + 1]; i < H; ++i)
       for (int c = 0; c < C; ++c)
         REQUIRE(res.windows[(std::size_t(prev) * W + W - H + i) * C + c] ==
                 res.windows[(std::size_t(next) * W + i) * C + c]);

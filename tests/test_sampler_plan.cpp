@@ -90,9 +90,7 @@ TEST_CASE("Double-Take plans windows per utterance and hands shake only inside o
   const auto plan = sampler::plan_windows({196, 400, 50}, {7, 8, 9}, W, H);
   CHECK(plan.batch() == 1 + 3 + 1);
   CHECK(plan.first_slot == std::vector<int>{0, 1, 4});
-  REQUIRE(plan.handshakes.size() == 2);
-  CHECK(plan.handshakes[0] == std::make_pair(1, 2));
-  CHECK(plan.handshakes[1] == std::make_pair(2, 3));
+  CHECK(plan.handshake_pairs() == std::vector<std::int32_t>{1, 2, 2, 3});
   CHECK(plan.slots[3].start == 2 * (W - H));
   CHECK(plan.slots[3].utterance_id == 8);
 
@@ -108,50 +106,31 @@ TEST_CASE("Double-Take plans windows per utterance and hands shake only inside o
   CHECK_THROWS_AS(sampler::plan_windows({100}, {0}, 50, 30), InputError);
 }
 
-TEST_CASE("JMI: word-midpoint timing, trapezoid profile, per-window segments", "[jmi]") {
+TEST_CASE("JMI: word-midpoint timing, clipping to the utterance, s* order", "[jmi]") {
   // Word [1.0, 1.5] s at 30 FPS: midpoint frame 37.5 rounds up to 38; N_m = 21 starts 10 before.
   CHECK(jmi::clip_start(1.0, 1.5, 21, 30) == 28);
   CHECK(jmi::clip_start(0.0, 0.0, 10, 30) == -5);
 
-  const auto tau5 = jmi::tau_profile(5, 10);
-  REQUIRE(tau5.size() == 5);
-  CHECK(tau5[0] == Approx(1.0 / 11));
-  CHECK(tau5[2] == Approx(3.0 / 11));
-  CHECK(tau5[4] == Approx(1.0 / 11));
-  const auto tau30 = jmi::tau_profile(30, 10);
-  for (int i = 10; i < 20; ++i) CHECK(tau30[i] == 1.0f);
-  CHECK(tau30[9] == Approx(10.0 / 11));
-
-  const int W = 40, H = 8;
-  const auto plan = sampler::plan_windows({100, 30}, {0, 1}, W, H);
+  const std::vector<int> lengths = {100, 30};
   std::vector<jmi::TagRequest> tags = {
-      {0, 0, 20, 1.2, 1.4, 0.65f, 10},  // midpoint frame 39: crosses the window-0/1 boundary
-      {0, 1, 12, 0.1, 0.2, 0.65f, 10},  // starts before frame 0: clipped
-      {1, 0, 20, 0.5, 0.5, 1.0f, 3},
-      {0, 1, 12, 1.1, 1.1, 0.65f, 10},  // the same joints as tag 0 (same clip), earlier start
+      {0, 0, 20, 1.2, 1.4, 0.65f, 10, 0},  // midpoint frame 39
+      {0, 1, 12, 0.1, 0.2, 0.65f, 10, 1},  // starts before frame 0: clipped
+      {1, 0, 20, 0.95, 0.95, 1.0f, 3, 2},  // runs past the end of its 30-frame utterance
+      {0, 1, 12, 1.1, 1.1, 0.65f, 10, 3},  // the same clip as tag 1, later than it, before tag 0
   };
-  const auto placements = jmi::place_tags(tags, plan.lengths, 30);
+  const auto placements = jmi::place_tags(tags, lengths, 30);
   REQUIRE(placements.size() == 4);
-  CHECK(placements[0].s_star == -1);  // midpoint frame 4.5 → 5, minus 6: clipped, sorts first
+  CHECK(placements[0].tag.id == 1);
+  CHECK(placements[0].s_star == -1);  // midpoint frame 4.5 → 5, minus 6
   CHECK(placements[0].begin == 0);
-  CHECK(placements[1].tag.word_start == 1.1);  // s* = 33 − 6 = 27 before 39 − 10 = 29
+  CHECK(placements[0].end == 11);
+  CHECK(placements[1].tag.id == 3);   // s* = 33 − 6 = 27, before 39 − 10 = 29
+  CHECK(placements[2].tag.id == 0);
   CHECK(placements[2].s_star == 29);
+  CHECK(placements[2].e_star == 49);
   CHECK(placements[3].tag.utterance == 1);
-
-  const auto segs = jmi::window_segments(plan, placements);
-  int crossing = 0;
-  for (const auto& s : segs) {
-    const auto& pl = placements[s.placement];
-    const int g = plan.slots[s.slot].start + s.local_begin;
-    CHECK(g - pl.s_star == s.clip_frame);
-    CHECK(s.local_begin >= 0);
-    CHECK(s.local_end <= W);
-    CHECK(plan.slots[s.slot].utterance == pl.tag.utterance);
-    if (s.placement == 2) ++crossing;
-  }
-  CHECK(crossing == 2);  // the boundary-crossing clip is cut into windows 0 and 1
-  for (std::size_t i = 1; i < segs.size(); ++i) {
-    CHECK(segs[i - 1].slot <= segs[i].slot);
-    if (segs[i - 1].slot == segs[i].slot) CHECK(segs[i - 1].placement < segs[i].placement);
-  }
+  CHECK(placements[3].s_star == 19);
+  CHECK(placements[3].end == 30);
+  CHECK_FALSE(placements[3].empty());
+  CHECK_THROWS_AS(jmi::place_tags({{2, 0, 5, 0, 0}}, lengths, 30), InputError);
 }

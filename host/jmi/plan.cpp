@@ -14,15 +14,6 @@ int clip_start(double word_start, double word_end, int clip_frames, int fps) {
   return static_cast<int>(std::floor(mid + 0.5)) - clip_frames / 2;
 }
 
-std::vector<float> tau_profile(int clip_frames, int blend) {
-  std::vector<float> tau(std::max(clip_frames, 0));
-  for (int i = 0; i < clip_frames; ++i) {
-    const double ramp = double(std::min(i + 1, clip_frames - i)) / double(blend + 1);
-    tau[i] = static_cast<float>(std::clamp(ramp, 0.0, 1.0));
-  }
-  return tau;
-}
-
 std::vector<Placement> place_tags(const std::vector<TagRequest>& tags,
                                   const std::vector<int>& lengths, int fps) {
   std::vector<Placement> out;
@@ -44,22 +35,6 @@ std::vector<Placement> place_tags(const std::vector<TagRequest>& tags,
     return a.tag.utterance != b.tag.utterance ? a.tag.utterance < b.tag.utterance
                                               : a.s_star < b.s_star;
   });
-  return out;
-}
-
-std::vector<Segment> window_segments(const sampler::WindowPlan& plan,
-                                     const std::vector<Placement>& placements) {
-  std::vector<Segment> out;
-  for (int slot = 0; slot < plan.batch(); ++slot) {
-    const auto& w = plan.slots[slot];
-    for (int p = 0; p < static_cast<int>(placements.size()); ++p) {
-      const auto& pl = placements[p];
-      if (pl.tag.utterance != w.utterance) continue;
-      const int begin = std::max(pl.begin, w.start), end = std::min(pl.end, w.start + plan.window);
-      if (end <= begin) continue;
-      out.push_back({slot, begin - w.start, end - w.start, begin - pl.s_star, p});
-    }
-  }
   return out;
 }
 

@@ -1,10 +1,9 @@
 #pragma once
 // Joint Motion Integration, the host's part: where each tagged gesture lands (word-midpoint
-// centring), its temporal profile τ, and the per-window segments the device blend applies
-// (docs/sampling.md, paper §3.3 and appendix "Per-Step JMI Intervention").
+// centring, docs/sampling.md, paper §3.3). The crop per window and the profile τ are built by
+// ops::JmiPlanBuilder (host/ops/jmi.h) from these placements.
 #include <vector>
 
-#include "host/sampler/windows.h"
 
 namespace sigcl::jmi {
 
@@ -31,25 +30,8 @@ struct Placement {
 // s* = floor(fps·(s+e)/2 + 0.5) − floor(N_m/2).
 int clip_start(double word_start, double word_end, int clip_frames, int fps);
 
-// τ_i = clamp(min(i+1, N_m − i)/(B_blend + 1), 0, 1) over the whole clip.
-std::vector<float> tau_profile(int clip_frames, int blend);
-
 // Places every tag on its utterance; per utterance in order of s* (ties keep the given order).
 std::vector<Placement> place_tags(const std::vector<TagRequest>& tags,
                                   const std::vector<int>& lengths, int fps);
-
-// One placement's part inside one window.
-struct Segment {
-  int slot = 0;         // batch index of the window
-  int local_begin = 0;  // frames [local_begin, local_end) of the window
-  int local_end = 0;
-  int clip_frame = 0;   // clip frame at local_begin (g − s*)
-  int placement = 0;    // index into place_tags' result
-};
-
-// Every non-empty intersection of a placement with a window, grouped by slot (ascending) and,
-// within a slot, in placement order — the order the blend must apply them.
-std::vector<Segment> window_segments(const sampler::WindowPlan& plan,
-                                     const std::vector<Placement>& placements);
 
 }  // namespace sigcl::jmi

@@ -108,10 +108,7 @@ WindowInputs window_inputs(const Request& r, const sampler::WindowPlan& plan,
     in.window_index.push_back(slot.k);
     in.utterance_id.push_back(static_cast<std::int32_t>(slot.utterance_id));
   }
-  for (const auto& [prev, next] : plan.handshakes) {
-    in.pairs.push_back(prev);
-    in.pairs.push_back(next);
-  }
+  in.pairs = plan.handshake_pairs();
   return in;
 }
 
@@ -187,6 +184,7 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
   state.window_index = ctx.upload(in.window_index);
   state.utterance_id = ctx.upload(in.utterance_id);
   state.handshake_pairs = ctx.upload(in.pairs.empty() ? std::vector<std::int32_t>{0, 0} : in.pairs);
+  state.handshake_count = static_cast<int>(in.pairs.size() / 2);
   state.jmi = jmi_plan.get();
   state.mode = r.mode;
   const cl::Buffer audio = ctx.upload(in.audio), tokens = ctx.upload(in.tokens),

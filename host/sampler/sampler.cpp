@@ -32,7 +32,7 @@ void sample(const model::Denoiser& denoiser, const SamplingState& s, const cl::B
   cl::Context& ctx = denoiser.context();
   const int B = s.windows->batch(), W = s.windows->window, H = s.windows->overlap;
   const int C = denoiser.config().feature_dim;
-  const int P = static_cast<int>(s.windows->handshakes.size());
+  const int P = s.handshake_count;
   const int total = static_cast<int>(s.iterations.size());
 
   ops::NoiseKey key;

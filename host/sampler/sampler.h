@@ -28,6 +28,7 @@ struct SamplingState {
   std::uint64_t seed = 0;
   cl::Buffer window_index, utterance_id;  // int32 [B]: the noise key of each batch entry
   cl::Buffer handshake_pairs;             // int32 [P, 2]
+  int handshake_count = 0;                // P
   const ops::JmiDevicePlan* jmi = nullptr;  // nullptr: no tags
   JmiMode mode = JmiMode::jmi;
 };

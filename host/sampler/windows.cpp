@@ -3,6 +3,7 @@
 #include <string>
 
 #include "host/common/error.h"
+#include "host/ops/handshake.h"
 
 namespace sigcl::sampler {
 
@@ -28,11 +29,19 @@ WindowPlan plan_windows(const std::vector<int>& lengths, const std::vector<std::
     p.first_slot.push_back(p.batch());
     p.window_count.push_back(K);
     for (int k = 0; k < K; ++k) {
-      if (k > 0) p.handshakes.emplace_back(p.batch() - 1, p.batch());
       p.slots.push_back({static_cast<int>(u), u < ids.size() ? ids[u] : 0u, k, k * (W - H)});
     }
   }
   return p;
+}
+
+std::vector<std::int32_t> WindowPlan::handshake_pairs() const {
+  std::vector<int> utterance_of, window_of;
+  for (const auto& s : slots) {
+    utterance_of.push_back(s.utterance);
+    window_of.push_back(s.k);
+  }
+  return ops::handshake_pairs(utterance_of, window_of);
 }
 
 std::pair<int, int> unfold_source(const WindowPlan& plan, int u, int g) {

@@ -20,8 +20,10 @@ struct WindowPlan {
   std::vector<int> first_slot;               // batch index of each utterance's window 0
   std::vector<int> window_count;             // K_w per utterance
   std::vector<WindowSlot> slots;             // one per batch entry, utterance-major
-  std::vector<std::pair<int, int>> handshakes;  // (prev, next) batch indices
   int batch() const { return static_cast<int>(slots.size()); }
+  // The (prev, next) batch indices of consecutive windows, flattened [P, 2], as the device
+  // handshake reads them (ops::handshake_pairs).
+  std::vector<std::int32_t> handshake_pairs() const;
 };
 
 // Windows needed for L frames: max(1, ceil((L − H)/(W − H))).
