@@ -6,6 +6,7 @@
 
 #include "host/io/npz.h"
 #include "host/model/forward.h"
+#include "host/ops/harness.h"
 #include "tests/support.h"
 
 using namespace sigcl;
@@ -30,12 +31,6 @@ double rms(const std::vector<float>& v) {
   return std::sqrt(s / v.size());
 }
 
-double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b) {
-  double m = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::fabs(double(a[i]) - b[i]));
-  return m;
-}
-
 }  // namespace
 
 TEST_CASE("the denoiser equals the PyTorch reference on the tiny-model goldens", "[model]") {
@@ -45,7 +40,7 @@ TEST_CASE("the denoiser equals the PyTorch reference on the tiny-model goldens",
     const auto want = npz.get("x0").as_float32();
     const auto got = model::forward(tiny_denoiser(), inputs);
     REQUIRE(got.size() == want.size());
-    const double err = max_abs_diff(got, want), scale = rms(want);
+    const double err = ops::max_abs_error(got, want), scale = rms(want);
     INFO(name << ": max|diff| = " << err << ", RMS(reference) = " << scale);
     CHECK(scale > 0.1);
     CHECK(err <= 1e-4 * scale);
@@ -60,7 +55,7 @@ TEST_CASE("sigcl forward writes x0 and refuses bad inputs without writing", "[mo
   const auto got = io::NpzReader::open(out).get("x0");
   const auto want = io::NpzReader::open(kData + "forward_b3_n17.npz").get("x0");
   CHECK(got.shape == want.shape);
-  CHECK(max_abs_diff(got.as_float32(), want.as_float32()) <= 1e-4 * rms(want.as_float32()));
+  CHECK(ops::max_abs_error(got.as_float32(), want.as_float32()) <= 1e-4 * rms(want.as_float32()));
 
   // The model as inputs: no member named x_t.
   const std::string bad = dir + "/never.npz";

@@ -5,6 +5,7 @@
 
 #include "host/io/npz.h"
 #include "host/pipeline/pipeline.h"
+#include "host/ops/harness.h"
 #include "tests/support.h"
 
 using namespace sigcl;
@@ -63,12 +64,6 @@ pipeline::Request golden_request(const io::NpzReader& in) {
   return r;
 }
 
-double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b) {
-  double m = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::fabs(double(a[i]) - b[i]));
-  return m;
-}
-
 }  // namespace
 
 TEST_CASE("the device sampler equals the reference sampler on every golden case", "[sampler]") {
@@ -84,7 +79,7 @@ TEST_CASE("the device sampler equals the reference sampler on every golden case"
       for (std::size_t u = 0; u < r.utterances.size(); ++u) {
         const auto ref = want.get(key(int(u), "out")).as_float32();
         REQUIRE(got.utterances[u].normalized.size() == ref.size());
-        const double err = max_abs_diff(got.utterances[u].normalized, ref);
+        const double err = ops::max_abs_error(got.utterances[u].normalized, ref);
         INFO("mode " << mode << " eta " << r.eta << " utterance " << u << ": max|diff| " << err);
         CHECK(err <= 1e-3);
       }

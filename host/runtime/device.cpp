@@ -18,22 +18,23 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::string platform_string(cl_platform_id p, cl_platform_info what) {
+// clGetPlatformInfo and clGetDeviceInfo share one shape: ask the size, then the bytes.
+template <typename Handle, typename Param, typename Query>
+std::string info_string(Query query, const char* name, Handle h, Param what) {
   std::size_t size = 0;
-  SIGCL_CL(clGetPlatformInfo(p, what, 0, nullptr, &size));
+  check(query(h, what, 0, nullptr, &size), name, __FILE__, __LINE__);
   std::string s(size, '\0');
-  SIGCL_CL(clGetPlatformInfo(p, what, size, s.data(), nullptr));
+  check(query(h, what, size, s.data(), nullptr), name, __FILE__, __LINE__);
   while (!s.empty() && s.back() == '\0') s.pop_back();
   return s;
 }
 
+std::string platform_string(cl_platform_id p, cl_platform_info what) {
+  return info_string(clGetPlatformInfo, "clGetPlatformInfo", p, what);
+}
+
 std::string device_string(cl_device_id d, cl_device_info what) {
-  std::size_t size = 0;
-  SIGCL_CL(clGetDeviceInfo(d, what, 0, nullptr, &size));
-  std::string s(size, '\0');
-  SIGCL_CL(clGetDeviceInfo(d, what, size, s.data(), nullptr));
-  while (!s.empty() && s.back() == '\0') s.pop_back();
-  return s;
+  return info_string(clGetDeviceInfo, "clGetDeviceInfo", d, what);
 }
 
 template <typename T>
