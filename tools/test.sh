@@ -4,4 +4,5 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/tools/build.sh"
+"$root/tools/venv.sh"  # ONNX Runtime, for the test that checks sigcl against it
 ctest --test-dir "$root/build" --output-on-failure -j"$(nproc)"
