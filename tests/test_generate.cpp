@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "host/io/bvh.h"
 #include "host/io/npz.h"
 #include "tests/support.h"
 
@@ -223,4 +224,41 @@ TEST_CASE("generate refuses bad input with one line, exit 2 and no output", "[ge
   const auto r = test::run_cli(command(Inputs{}, dir + "/no/such/folder"));
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Catch::Contains("does not exist"));
+}
+
+TEST_CASE("generate takes BVH offsets from a user's SMPL-X model file", "[generate][cli]") {
+  const std::string dir = test::temp_dir();
+  // joints = J_regressor · v_template with an identity regressor: joint j sits at j·(1, 2, 3) cm.
+  const std::size_t J = 55;
+  std::vector<double> regressor(J * J, 0.0), vertices(J * 3);
+  for (std::size_t j = 0; j < J; ++j) {
+    regressor[j * J + j] = 1.0;
+    for (int a = 0; a < 3; ++a) vertices[j * 3 + a] = 0.01 * (a + 1) * double(j);
+  }
+  io::NpzWriter model;
+  model.add("J_regressor", io::NpyArray::from_float64({J, J}, regressor));
+  model.add("v_template", io::NpyArray::from_float64({J, 3}, vertices));
+  model.write(dir + "/SMPLX_TEST.npz");
+
+  const std::string out = test::temp_dir();
+  auto r = test::run_cli(command(Inputs{}, out) + " --steps 2 --smplx-model " + dir + "/SMPLX_TEST.npz");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const io::BvhFile bvh = io::parse_bvh(read(out + "/out.bvh"), "out.bvh");
+  REQUIRE(bvh.joints.size() == J);
+  for (const auto& joint : bvh.joints) {
+    if (joint.parent < 0) continue;
+    const int j = motion::joint_index(joint.name), p = motion::joint_index(bvh.joints[joint.parent].name);
+    for (int a = 0; a < 3; ++a) CHECK(joint.offset[a] == Approx(0.01 * (a + 1) * (j - p)).margin(1e-6));
+  }
+
+  // A model file without the arrays: refused before anything is written.
+  io::NpzWriter bad;
+  bad.add("v_template", io::NpyArray::from_float64({J, 3}, vertices));
+  bad.write(dir + "/SMPLX_BAD.npz");
+  const std::string out2 = test::temp_dir();
+  r = test::run_cli(command(Inputs{}, out2) + " --smplx-model " + dir + "/SMPLX_BAD.npz");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("SMPLX_BAD.npz") && Catch::Contains("J_regressor"));
+  CHECK(fs::is_empty(out2));
 }
