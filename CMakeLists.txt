@@ -68,3 +68,7 @@ if(SIGCL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The benchmark harness (bench/*.cpp) is part of the engine library: `sigcl bench` and the tests use it.
+file(GLOB SIGCL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+target_sources(sigcl_engine PRIVATE ${SIGCL_BENCH_SOURCES})

@@ -17,7 +17,11 @@ cl::Context& context() {
 }
 
 CliResult run_cli(const std::string& args, const std::string& env) {
-  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + SIGCL_CLI + " " + args + " 2>&1";
+  return run_command((env.empty() ? "" : "env " + env + " ") + SIGCL_CLI + " " + args);
+}
+
+CliResult run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CliResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

@@ -18,6 +18,8 @@ struct CliResult {
 // Runs the built `sigcl` with `args` (a shell-quoted string) and optional `env` assignments
 // ("A=1 B=2") placed before it.
 CliResult run_cli(const std::string& args, const std::string& env = {});
+// Runs a shell command line (stdout and stderr together), e.g. a script of the repository.
+CliResult run_command(const std::string& command);
 
 // A fresh empty folder under the system temp dir, removed at process exit.
 std::string temp_dir();

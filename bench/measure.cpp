@@ -1,0 +1,245 @@
+#include "bench/measure.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "bench/flops.h"
+#include "bench/synthetic.h"
+#include "host/common/error.h"
+#include "host/pipeline/pipeline.h"
+#include "host/runtime/context.h"
+#include "model_io/model.h"
+
+namespace sigcl::bench {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+// What FPS divides by: from the conditioning to the final copy-back (host window slicing and
+// uploads, `prepare`, are before it).
+double run_seconds(const pipeline::Timings& t) {
+  return t.condition_seconds + t.sample_seconds + t.readback_seconds;
+}
+
+void check_options(const BenchOptions& o, const model_io::Config& cfg) {
+  if (o.steps.empty()) throw InputError("--steps needs at least one step count");
+  for (int k : o.steps)
+    if (k < 1 || k > cfg.diffusion_steps)
+      throw InputError("--steps " + std::to_string(k) + " is outside [1, " +
+                       std::to_string(cfg.diffusion_steps) + "], the model's diffusion steps");
+  if (o.seconds <= 0 && o.windows.empty()) throw InputError("--windows needs at least one count");
+  if (o.jmi_tags < 0) throw InputError("--jmi-tags must be ≥ 0, got " + std::to_string(o.jmi_tags));
+  if (o.repeats < 1) throw InputError("--repeats must be ≥ 1, got " + std::to_string(o.repeats));
+  if (!(o.budget_seconds >= 0))
+    throw InputError("--budget must be ≥ 0 seconds, got " + std::to_string(o.budget_seconds));
+  if (o.profile_steps < 1)
+    throw InputError("--profile-steps must be ≥ 1, got " + std::to_string(o.profile_steps));
+}
+
+// The synthetic sizes to measure: every --windows entry, or the one --seconds utterance.
+std::vector<SyntheticSpec> shapes_of(const BenchOptions& o) {
+  std::vector<SyntheticSpec> out;
+  if (o.seconds > 0) {
+    out.push_back({1, o.seconds, 0, o.seed});
+  } else {
+    for (int b : o.windows) out.push_back({b, 0, 0, o.seed});
+  }
+  return out;
+}
+
+// The request pair of one shape: [0] without tags, [1] with --jmi-tags tags (when asked).
+std::vector<pipeline::Request> variants_of(const model_io::Model& model, SyntheticSpec spec,
+                                           int tags) {
+  std::vector<pipeline::Request> v{synthetic_request(model, spec)};
+  if (tags > 0) {
+    spec.tags = tags;
+    v.push_back(synthetic_request(model, spec));
+  }
+  return v;
+}
+
+std::vector<int> timesteps_of(const model_io::Config& cfg, int K) {
+  std::vector<int> t;
+  for (const auto& it : sampler::ddim_plan(cfg.diffusion_steps, K, 0.0)) t.push_back(it.timestep);
+  return t;
+}
+
+// Compiles every kernel at every local size the measured runs will launch: a 2-step run of each
+// request covers the sampler (a noisy and the final iteration, JMI, handshake); the timestep
+// embeddings of each K cover the GEMM buckets their row counts fall in.
+void warm_up(cl::Context& ctx, const pipeline::Pipeline& pipe,
+             const std::vector<std::vector<pipeline::Request>>& requests,
+             const std::vector<int>& steps) {
+  for (const auto& variants : requests)
+    for (pipeline::Request r : variants) {
+      r.steps = std::min(2, pipe.config().diffusion_steps);
+      pipe.run(r);
+    }
+  for (int K : steps) pipe.denoiser().embed_timesteps(timesteps_of(pipe.config(), K));
+  ctx.finish();
+}
+
+Profile profile_run(cl::Context& ctx, const pipeline::Pipeline& pipe, pipeline::Request r,
+                    int steps) {
+  const auto& cfg = pipe.config();
+  r.steps = steps;
+  cl::Profiler profiler;
+  ctx.set_profiler(&profiler);
+  pipeline::Result result;
+  try {
+    result = pipe.run(r);
+  } catch (...) {
+    ctx.set_profiler(nullptr);
+    throw;
+  }
+  ctx.finish();
+  ctx.set_profiler(nullptr);
+
+  Profile p;
+  p.steps = steps;
+  p.wall_seconds = run_seconds(result.timings);
+  KernelGroup linear{"linear"}, attention{"attention"};
+  for (const auto& [label, t] : profiler.totals()) {
+    p.kernels.push_back({label, t.seconds, t.launches});
+    p.kernel_seconds += t.seconds;
+    if (label.rfind("gemm", 0) == 0) linear.seconds += t.seconds;  // epilogues included
+    if (label == "attention") attention.seconds += t.seconds;
+  }
+  std::sort(p.kernels.begin(), p.kernels.end(),
+            [](const KernelTime& a, const KernelTime& b) { return a.seconds > b.seconds; });
+  const GenerationFlops f = generation_flops(cfg, result.windows_count, cfg.window, steps);
+  linear.flops = f.linear;
+  attention.flops = f.attention;
+  p.groups = {linear, attention};
+  return p;
+}
+
+// The timed runs of one (shape, steps) for every variant, interleaved so that the machine's
+// drifting load affects all variants alike.
+struct Series {
+  std::vector<double> seconds, condition, sample, readback;
+  std::size_t peak_bytes = 0, resident_bytes = 0;
+  int windows = 0;
+};
+
+Record make_record(const Series& s, const model_io::Config& cfg, int frames, int K, int tags,
+                   const ops::Peak& peak) {
+  Record r;
+  r.windows = s.windows;
+  r.frames = frames;
+  r.steps = K;
+  r.jmi_tags = tags;
+  r.repeats = static_cast<int>(s.seconds.size());
+  r.seconds = spread_of(s.seconds);
+  r.seconds_each = s.seconds;
+  // FPS of the median run (not the median of per-run FPS, which differs for even counts).
+  r.fps = {frames / r.seconds.median, frames / r.seconds.max, frames / r.seconds.min};
+  r.condition_seconds = spread_of(s.condition);
+  r.sample_seconds = spread_of(s.sample);
+  r.readback_seconds = spread_of(s.readback);
+  r.flops = generation_flops(cfg, s.windows, cfg.window, K).total();
+  r.window_steps_per_second = double(s.windows) * K / r.seconds.median;
+  r.gflops = r.flops / r.seconds.median * 1e-9;
+  r.fraction_of_peak = peak.gflops > 0 ? r.gflops / peak.gflops : 0;
+  r.peak_device_bytes = s.peak_bytes;
+  r.resident_device_bytes = s.resident_bytes;
+  return r;
+}
+
+}  // namespace
+
+Spread spread_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.front(), v.back()};
+}
+
+BenchReport run_bench(const BenchOptions& o, const std::function<void(const std::string&)>& log) {
+  auto say = [&log](const std::string& line) {
+    if (log) log(line);
+  };
+  BenchReport report;
+  report.options = o;
+  const cl::DeviceInfo dev = cl::select_device(o.device);
+  report.device = dev.name;
+  report.platform = dev.platform_name;
+  report.device_type = dev.type_name();
+  report.compute_units = dev.compute_units;
+
+  auto t0 = clock_type::now();
+  const model_io::Model model = model_io::load_model(o.model);
+  report.load_seconds = seconds_since(t0);
+  const auto& cfg = model.config;
+  check_options(o, cfg);
+  report.config = cfg;
+  report.parameters = model.parameter_count();
+  report.untrained = model.untrained;
+  const auto shapes = shapes_of(o);
+  std::vector<std::vector<pipeline::Request>> requests;
+  for (const auto& s : shapes) requests.push_back(variants_of(model, s, o.jmi_tags));
+
+  // Timed runs on a plain queue; the kernel profile on a second, profiling one, so events
+  // never perturb the timed runs.
+  cl::Context ctx(dev), prof_ctx(dev, /*profiling=*/true);
+  t0 = clock_type::now();
+  const pipeline::Pipeline pipe(ctx, model);
+  report.setup_seconds = seconds_since(t0);
+  const pipeline::Pipeline prof_pipe(prof_ctx, model);
+
+  say("warming up (kernel compilation)");
+  t0 = clock_type::now();
+  warm_up(ctx, pipe, requests, o.steps);
+  report.warmup_seconds = seconds_since(t0);
+  warm_up(prof_ctx, prof_pipe, requests, o.steps);
+
+  say("measuring the device peak");
+  report.peak = ops::measure_peak(ctx);
+
+  for (std::size_t s = 0; s < shapes.size(); ++s) {
+    const int frames = frames_of(cfg, shapes[s]);
+    for (int K : o.steps) {
+      std::vector<Series> series(requests[s].size());
+      std::vector<double> overhead;
+      int repeats = o.repeats;
+      for (int rep = 0; rep < repeats; ++rep) {
+        double round_seconds = 0;
+        for (std::size_t v = 0; v < series.size(); ++v) {
+          pipeline::Request r = requests[s][v];
+          r.steps = K;
+          ctx.reset_memory_peak();
+          series[v].resident_bytes = ctx.memory().current;
+          const pipeline::Result result = pipe.run(r);
+          series[v].peak_bytes = std::max(series[v].peak_bytes, ctx.memory().peak);
+          series[v].windows = result.windows_count;
+          const double t = run_seconds(result.timings);
+          series[v].seconds.push_back(t);
+          series[v].condition.push_back(result.timings.condition_seconds);
+          series[v].sample.push_back(result.timings.sample_seconds);
+          series[v].readback.push_back(result.timings.readback_seconds);
+          round_seconds += t;
+        }
+        if (series.size() == 2) overhead.push_back(series[1].seconds.back() / series[0].seconds.back());
+        if (rep == 0 && round_seconds > 0)
+          repeats = std::clamp(int(o.budget_seconds / round_seconds), 1, o.repeats);
+        say("windows " + std::to_string(series[0].windows) + ", " + std::to_string(K) +
+            " steps: run " + std::to_string(rep + 1) + "/" + std::to_string(repeats) + " " +
+            std::to_string(round_seconds) + " s");
+      }
+      for (std::size_t v = 0; v < series.size(); ++v) {
+        Record rec = make_record(series[v], cfg, frames, K, v == 0 ? 0 : o.jmi_tags, report.peak);
+        rec.profile = profile_run(prof_ctx, prof_pipe, requests[s][v], std::min(K, o.profile_steps));
+        if (v == 1) rec.jmi_overhead = spread_of(overhead);
+        report.records.push_back(std::move(rec));
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace sigcl::bench

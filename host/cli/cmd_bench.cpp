@@ -1,0 +1,70 @@
+// `sigcl bench`: FPS versus DDIM steps on a synthetic request (docs/bench.md).
+#include <cstdio>
+#include <iostream>
+
+#include "bench/measure.h"
+#include "bench/report.h"
+#include "host/cli/commands.h"
+#include "host/common/error.h"
+#include "host/io/atomic_file.h"
+
+namespace sigcl::cli {
+namespace {
+
+struct Options {
+  bench::BenchOptions bench;
+  std::string json;
+  bool quiet = false;
+};
+
+void run(Options& o, bool seconds_given) {
+  if (seconds_given && !(o.bench.seconds > 0))
+    throw InputError("--seconds must be a positive number of seconds");
+  const bench::BenchReport report = bench::run_bench(o.bench, [&o](const std::string& line) {
+    if (!o.quiet) std::fprintf(stderr, "sigcl bench: %s\n", line.c_str());
+  });
+  bench::print_report(report, stdout);
+  if (!o.json.empty()) {
+    io::write_file_atomic(o.json, bench::to_json(report).dump(2) + "\n");
+    std::printf("\nwrote %s\n", o.json.c_str());
+  }
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "bench",
+      "Throughput (FPS) versus DDIM steps on a synthetic request: one utterance of seeded noise "
+      "audio and random words, optionally with gesture tags. Defaults: --steps 1000,100,20 "
+      "--windows 1 --repeats 3 --budget 60 --profile-steps 20 (the paper config takes ~2-3 "
+      "minutes on a 2-core CPU)");
+  cmd->add_option("--model,-m", o->bench.model, "ONNX model")->required();
+  cmd->add_option("--steps", o->bench.steps, "DDIM step counts, comma-separated (default 1000,100,20)")
+      ->delimiter(',');
+  auto* windows = cmd->add_option("--windows", o->bench.windows,
+                                  "Double-Take windows of the utterance, comma-separated; one "
+                                  "measurement per entry (default 1)")
+                      ->delimiter(',');
+  auto* seconds =
+      cmd->add_option("--seconds", o->bench.seconds, "Instead of --windows: this many seconds of speech")
+          ->excludes(windows);
+  cmd->add_option("--jmi-tags", o->bench.jmi_tags,
+                  "Also measure every run with N gesture tags, interleaved, and report the "
+                  "ratio (default 0: no tags)");
+  cmd->add_option("--repeats", o->bench.repeats, "Timed runs per record (default 3)");
+  cmd->add_option("--budget", o->bench.budget_seconds,
+                  "Seconds per (windows, steps): fewer repeats when they would not fit, at least "
+                  "one (default 60)");
+  cmd->add_option("--profile-steps", o->bench.profile_steps,
+                  "Steps of the separate profiled run for the kernel breakdown, at most K "
+                  "(default 20)");
+  cmd->add_option("--seed", o->bench.seed, "Seed of the synthetic audio, words and noise (default 0)");
+  cmd->add_option("--json", o->json, "Also write the results as JSON (format sigcl-bench-1)");
+  add_device_option(*cmd, o->bench.device);
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
+  cmd->callback([o, seconds] { run(*o, seconds->count() > 0); });
+}
+
+}  // namespace sigcl::cli

@@ -1,0 +1,52 @@
+// `bench/compare` on the tiny model: sigcl, ONNX Runtime and the PyTorch reference in one run,
+// each with its fit and FPS per step count, and the ratios. Needs the repository's .venv
+// (tools/venv.sh), as the README's test command creates it.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/support.h"
+
+using namespace sigcl;
+
+TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one run") {
+  const std::string root = SIGCL_SOURCE_DIR;
+  INFO("bench/compare needs " + root + "/.venv with onnxruntime: run tools/venv.sh first");
+  REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
+
+  const std::string json = test::temp_dir() + "/compare.json";
+  const auto r = test::run_command(root + "/bench/compare --model " + root +
+                                   "/tests/data/tiny.onnx --windows 2 --steps 4 --fit-steps 1,2"
+                                   " --repeats 1 --profile-steps 1 --sigcl " + SIGCL_CLI +
+                                   " --json " + json);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("sigcl/onnxruntime") != std::string::npos);
+  CHECK(r.output.find("sigcl/pytorch") != std::string::npos);
+
+  std::ifstream f(json);
+  const auto j = nlohmann::json::parse(f);
+  CHECK(j.at("format") == "sigcl-compare-1");
+  const int frames = j.at("frames");
+  CHECK(frames > 0);
+  for (const char* peer : {"sigcl", "onnxruntime", "pytorch"}) {
+    INFO(peer);
+    const auto& p = j.at("peers").at(peer);
+    CHECK(p.at("frames") == frames);
+    CHECK(p.at("fit_runs").size() == 2);
+    const auto& res = p.at("results");
+    REQUIRE(res.size() == 1);
+    CHECK(res[0].at("steps") == 4);
+    CHECK(res[0].at("fps").get<double>() > 0);
+    CHECK(res[0].at("fit_seconds").get<double>() ==
+          Approx(p.at("fixed_seconds").get<double>() + 4 * p.at("per_step_seconds").get<double>()));
+    if (res[0].at("source") == "direct")
+      CHECK(res[0].at("fps").get<double>() == Approx(frames / res[0].at("seconds").get<double>()));
+  }
+  for (const char* peer : {"onnxruntime", "pytorch"}) {
+    const double ratio = j.at("ratios").at(peer).at(0);
+    CHECK(ratio == Approx(j["peers"]["sigcl"]["results"][0]["fps"].get<double>() /
+                          j["peers"][peer]["results"][0]["fps"].get<double>()));
+  }
+}
