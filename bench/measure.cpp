@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <istream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <set>
 
 #include "bench/flops.h"
 #include "bench/synthetic.h"
@@ -128,6 +133,22 @@ struct Series {
   int windows = 0;
 };
 
+// One timed generation into `series`; returns its seconds.
+double timed_run(cl::Context& ctx, const pipeline::Pipeline& pipe, const pipeline::Request& r,
+                 Series& series) {
+  ctx.reset_memory_peak();
+  series.resident_bytes = ctx.memory().current;
+  const pipeline::Result result = pipe.run(r);
+  series.peak_bytes = std::max(series.peak_bytes, ctx.memory().peak);
+  series.windows = result.windows_count;
+  const double t = run_seconds(result.timings);
+  series.seconds.push_back(t);
+  series.condition.push_back(result.timings.condition_seconds);
+  series.sample.push_back(result.timings.sample_seconds);
+  series.readback.push_back(result.timings.readback_seconds);
+  return t;
+}
+
 Record make_record(const Series& s, const model_io::Config& cfg, int frames, int K, int tags,
                    const ops::Peak& peak) {
   Record r;
@@ -204,42 +225,81 @@ BenchReport run_bench(const BenchOptions& o, const std::function<void(const std:
   for (std::size_t s = 0; s < shapes.size(); ++s) {
     const int frames = frames_of(cfg, shapes[s]);
     for (int K : o.steps) {
-      std::vector<Series> series(requests[s].size());
+      auto& variants = requests[s];
+      for (auto& r : variants) r.steps = K;
+      std::vector<Series> series(variants.size());
       std::vector<double> overhead;
       int repeats = o.repeats;
       for (int rep = 0; rep < repeats; ++rep) {
+        // Untagged and tagged alternate, the order flipping each round, so that neither always
+        // runs first (warmer caches) or last.
         double round_seconds = 0;
-        for (std::size_t v = 0; v < series.size(); ++v) {
-          pipeline::Request r = requests[s][v];
-          r.steps = K;
-          ctx.reset_memory_peak();
-          series[v].resident_bytes = ctx.memory().current;
-          const pipeline::Result result = pipe.run(r);
-          series[v].peak_bytes = std::max(series[v].peak_bytes, ctx.memory().peak);
-          series[v].windows = result.windows_count;
-          const double t = run_seconds(result.timings);
-          series[v].seconds.push_back(t);
-          series[v].condition.push_back(result.timings.condition_seconds);
-          series[v].sample.push_back(result.timings.sample_seconds);
-          series[v].readback.push_back(result.timings.readback_seconds);
-          round_seconds += t;
+        for (std::size_t i = 0; i < variants.size(); ++i) {
+          const std::size_t v = rep % 2 ? variants.size() - 1 - i : i;
+          round_seconds += timed_run(ctx, pipe, variants[v], series[v]);
         }
-        if (series.size() == 2) overhead.push_back(series[1].seconds.back() / series[0].seconds.back());
+        if (variants.size() == 2)
+          overhead.push_back(series[1].seconds.back() / series[0].seconds.back());
         if (rep == 0 && round_seconds > 0)
           repeats = std::clamp(int(o.budget_seconds / round_seconds), 1, o.repeats);
-        say("windows " + std::to_string(series[0].windows) + ", " + std::to_string(K) +
-            " steps: run " + std::to_string(rep + 1) + "/" + std::to_string(repeats) + " " +
-            std::to_string(round_seconds) + " s");
+        char line[160];
+        std::snprintf(line, sizeof line, "%d windows, %d steps: round %d/%d, %.2f s",
+                      series[0].windows, K, rep + 1, repeats, round_seconds);
+        say(line);
       }
       for (std::size_t v = 0; v < series.size(); ++v) {
         Record rec = make_record(series[v], cfg, frames, K, v == 0 ? 0 : o.jmi_tags, report.peak);
-        rec.profile = profile_run(prof_ctx, prof_pipe, requests[s][v], std::min(K, o.profile_steps));
+        rec.profile = profile_run(prof_ctx, prof_pipe, variants[v], std::min(K, o.profile_steps));
         if (v == 1) rec.jmi_overhead = spread_of(overhead);
         report.records.push_back(std::move(rec));
       }
     }
   }
   return report;
+}
+
+void serve(const BenchOptions& o, std::istream& in, std::ostream& out) {
+  const cl::DeviceInfo dev = cl::select_device(o.device);
+  const model_io::Model model = model_io::load_model(o.model);
+  const auto& cfg = model.config;
+  const SyntheticSpec spec = shapes_of(o).front();
+  pipeline::Request request = synthetic_request(model, spec);
+  cl::Context ctx(dev);
+  const pipeline::Pipeline pipe(ctx, model);
+  warm_up(ctx, pipe, {{request}}, {});
+  const ops::Peak peak = ops::measure_peak(ctx);
+  out << nlohmann::json{{"device", {{"name", dev.name}, {"platform", dev.platform_name}}},
+                        {"untrained", model.untrained},
+                        {"frames", frames_of(cfg, spec)},
+                        {"windows", sampler::plan_windows({frames_of(cfg, spec)}, {0}, cfg.window,
+                                                          cfg.overlap).batch()},
+                        {"peak", {{"gflops", peak.gflops}, {"gbps", peak.gbps}}}}
+             .dump()
+      << std::endl;
+  std::set<int> warmed;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    int K = 0;
+    try {
+      K = std::stoi(line);
+    } catch (const std::exception&) {
+      throw InputError("bench --serve: expected a step count per line, got '" + line + "'");
+    }
+    BenchOptions one = o;
+    one.steps = {K};
+    check_options(one, cfg);
+    // A new K's timestep embeddings may fall in a GEMM bucket not launched yet: warm it first.
+    if (warmed.insert(K).second) warm_up(ctx, pipe, {}, {K});
+    request.steps = K;
+    const pipeline::Result r = pipe.run(request);
+    out << nlohmann::json{{"steps", K},
+                          {"seconds", run_seconds(r.timings)},
+                          {"condition_seconds", r.timings.condition_seconds},
+                          {"sample_seconds", r.timings.sample_seconds},
+                          {"readback_seconds", r.timings.readback_seconds}}
+               .dump()
+        << std::endl;
+  }
 }
 
 }  // namespace sigcl::bench

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,5 +88,12 @@ struct BenchReport {
 // Progress lines (what is being measured) go to `log` when given.
 BenchReport run_bench(const BenchOptions& options,
                       const std::function<void(const std::string&)>& log = {});
+
+// One model on one device, timed one generation at a time on command (`sigcl bench --serve`,
+// driven by bench/compare so that its peers' runs interleave): loads, warms up and measures the
+// peak, writes one JSON line (device, model, frames, peak), then for every line K read from
+// `in` generates once with K steps (no tags, options.windows[0] windows or options.seconds) and
+// writes {"steps", "seconds", "condition_seconds", "sample_seconds", "readback_seconds"}.
+void serve(const BenchOptions& options, std::istream& in, std::ostream& out);
 
 }  // namespace sigcl::bench

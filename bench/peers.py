@@ -3,12 +3,11 @@ each driving the reference sampler's loop (tools/reference_sampler.py: DDIM, Phi
 Double-Take handshake) with its own denoiser call, on the same synthetic utterance shape as
 `sigcl bench --windows B`.
 
-Run one peer per process, so thread pools and BLAS settings never meet:
-  python bench/peers.py --peer onnxruntime|pytorch --model F.onnx --windows B --steps 1000,100,20
-                        [--fit-steps 2,10] [--max-direct-seconds S] [--repeats R] [--budget S]
-                        [--threads N]
-prints one JSON object: the peer's settings, its fit and its FPS per step count
-(bench/fitting.py).
+One peer per process, so thread pools and BLAS settings never meet, kept alive so that
+bench/compare can interleave the peers' runs:
+  python bench/peers.py --peer onnxruntime|pytorch --model F.onnx --windows B [--threads N]
+loads the model, warms up, prints one JSON line (settings, frames); then for every line K read
+from stdin it generates once with K steps and prints {"steps": K, "seconds": t}.
 """
 import argparse
 import json
@@ -18,7 +17,6 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
-sys.path.insert(0, os.path.join(ROOT, "bench"))
 
 FRAMES_PER_WORD = 12  # as bench/synthetic.cpp: ~0.4 s words
 AUDIO_STD = 0.1
@@ -101,20 +99,14 @@ def torch_denoiser(path, threads):
     return model
 
 
-def timed_runs(model, utterance, steps, repeats, budget, seed=0):
-    """Wall seconds of whole generations (the sampler call: window conditioning, x_T, every
-    step, unfold); fewer than `repeats` when they would not fit in `budget` seconds."""
+def timed_run(model, utterance, steps, seed=0):
+    """Wall seconds of one whole generation: the sampler call (window conditioning, x_T, every
+    step, unfold)."""
     from reference_sampler import sample
 
-    times = []
-    want = repeats
-    while len(times) < want:
-        t0 = time.perf_counter()
-        sample(model, [utterance], [], seed, steps, mode="none")
-        times.append(time.perf_counter() - t0)
-        if len(times) == 1:
-            want = max(1, min(repeats, int(budget / times[0]))) if times[0] > 0 else repeats
-    return times
+    t0 = time.perf_counter()
+    sample(model, [utterance], [], seed, steps, mode="none")
+    return time.perf_counter() - t0
 
 
 def main(argv=None):
@@ -122,41 +114,28 @@ def main(argv=None):
     ap.add_argument("--peer", required=True, choices=["onnxruntime", "pytorch"])
     ap.add_argument("--model", required=True)
     ap.add_argument("--windows", type=int, default=1)
-    ap.add_argument("--steps", required=True, help="comma-separated step counts to report")
-    ap.add_argument("--fit-steps", default="2,10", help="step counts the fit is measured at")
-    ap.add_argument("--max-direct-seconds", type=float, default=120.0)
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--budget", type=float, default=30.0, help="seconds per step count")
     ap.add_argument("--threads", type=int, default=os.cpu_count())
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     set_thread_env(args.threads)
-    from fitting import fit_then_direct
-
-    def int_list(text):
-        return [int(s) for s in text.split(",") if s]
 
     t0 = time.perf_counter()
     model = (OrtDenoiser(args.model, args.threads) if args.peer == "onnxruntime"
              else torch_denoiser(args.model, args.threads))
     load_seconds = time.perf_counter() - t0
     utterance = synthetic_utterance(model.cfg, args.windows, args.seed)
-    t0 = time.perf_counter()
-    timed_runs(model, utterance, 1, 1, 0.0, args.seed)  # warm-up: first-call allocations
-    warmup_seconds = time.perf_counter() - t0
+    warmup_seconds = timed_run(model, utterance, 1, args.seed)  # first-call allocations
+    reply({"peer": args.peer, "settings": model.info, "windows": args.windows, "frames": utterance.length,
+           "load_seconds": load_seconds, "warmup_seconds": warmup_seconds})
+    for line in sys.stdin:
+        if line.strip():
+            steps = int(line)
+            reply({"steps": steps, "seconds": timed_run(model, utterance, steps, args.seed)})
 
-    def measure(steps):
-        return [{"steps": k, "seconds": timed_runs(model, utterance, k, args.repeats, args.budget, args.seed)}
-                for k in steps]
 
-    def log(line):
-        print(f"compare: {args.peer}: {line}", file=sys.stderr, flush=True)
-
-    fit = fit_then_direct(measure, int_list(args.fit_steps), int_list(args.steps), args.max_direct_seconds,
-                          utterance.length, log)
-    json.dump({"peer": args.peer, "settings": model.info, "windows": args.windows, "frames": utterance.length,
-               "load_seconds": load_seconds, "warmup_seconds": warmup_seconds, **fit}, sys.stdout)
-    print()
+def reply(obj):
+    sys.stdout.write(json.dumps(obj) + "\n")
+    sys.stdout.flush()
 
 
 if __name__ == "__main__":

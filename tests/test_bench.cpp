@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "bench/flops.h"
 #include "bench/synthetic.h"
@@ -172,4 +173,31 @@ TEST_CASE("sigcl bench refuses bad options with exit 2 and names the option") {
     CHECK(r.exit_code == 2);
     CHECK(r.output.find(option) != std::string::npos);
   }
+}
+
+TEST_CASE("sigcl bench --serve: one JSON line per step count read, bad lines refused") {
+  const std::string cmd = std::string(SIGCL_CLI) + " bench --serve --model " + kTiny + " --windows 2";
+  const auto r = test::run_command("printf '3\\n\\n1\\n' | " + cmd);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(r.output);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(nlohmann::json::parse(line));
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0].at("frames") == bench::frames_for_windows(tiny().config, 2));
+  CHECK(lines[0].at("windows") == 2);
+  CHECK(lines[0].at("peak").at("gflops").get<double>() > 0);
+  CHECK(lines[1].at("steps") == 3);
+  CHECK(lines[2].at("steps") == 1);
+  for (std::size_t i = 1; i < 3; ++i) {
+    const double total = lines[i].at("seconds");
+    CHECK(total > 0);
+    CHECK(total == Approx(lines[i].at("condition_seconds").get<double>() +
+                          lines[i].at("sample_seconds").get<double>() +
+                          lines[i].at("readback_seconds").get<double>()));
+  }
+  const auto bad = test::run_command("printf 'many\\n' | " + cmd);
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.output.find("expected a step count") != std::string::npos);
 }

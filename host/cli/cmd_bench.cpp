@@ -14,12 +14,16 @@ namespace {
 struct Options {
   bench::BenchOptions bench;
   std::string json;
-  bool quiet = false;
+  bool quiet = false, serve = false;
 };
 
 void run(Options& o, bool seconds_given) {
   if (seconds_given && !(o.bench.seconds > 0))
     throw InputError("--seconds must be a positive number of seconds");
+  if (o.serve) {
+    bench::serve(o.bench, std::cin, std::cout);
+    return;
+  }
   const bench::BenchReport report = bench::run_bench(o.bench, [&o](const std::string& line) {
     if (!o.quiet) std::fprintf(stderr, "sigcl bench: %s\n", line.c_str());
   });
@@ -64,6 +68,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--json", o->json, "Also write the results as JSON (format sigcl-bench-1)");
   add_device_option(*cmd, o->bench.device);
   cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
+  cmd->add_flag("--serve", o->serve,
+                "Time one generation per step count read from stdin, one JSON line each "
+                "(bench/compare interleaves its peers this way); --steps is not used");
   cmd->callback([o, seconds] { run(*o, seconds->count() > 0); });
 }
 
