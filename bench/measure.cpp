@@ -149,8 +149,7 @@ double timed_run(cl::Context& ctx, const pipeline::Pipeline& pipe, const pipelin
   return t;
 }
 
-Record make_record(const Series& s, const model_io::Config& cfg, int frames, int K, int tags,
-                   const ops::Peak& peak) {
+Record make_record(const Series& s, const model_io::Config& cfg, int frames, int K, int tags) {
   Record r;
   r.windows = s.windows;
   r.frames = frames;
@@ -167,7 +166,6 @@ Record make_record(const Series& s, const model_io::Config& cfg, int frames, int
   r.flops = generation_flops(cfg, s.windows, cfg.window, K).total();
   r.window_steps_per_second = double(s.windows) * K / r.seconds.median;
   r.gflops = r.flops / r.seconds.median * 1e-9;
-  r.fraction_of_peak = peak.gflops > 0 ? r.gflops / peak.gflops : 0;
   r.peak_device_bytes = s.peak_bytes;
   r.resident_device_bytes = s.resident_bytes;
   return r;
@@ -220,7 +218,7 @@ BenchReport run_bench(const BenchOptions& o, const std::function<void(const std:
   warm_up(prof_ctx, prof_pipe, requests, o.steps);
 
   say("measuring the device peak");
-  report.peak = ops::measure_peak(ctx);
+  report.peak_samples.push_back(ops::measure_peak(ctx));
 
   for (std::size_t s = 0; s < shapes.size(); ++s) {
     const int frames = frames_of(cfg, shapes[s]);
@@ -248,13 +246,20 @@ BenchReport run_bench(const BenchOptions& o, const std::function<void(const std:
         say(line);
       }
       for (std::size_t v = 0; v < series.size(); ++v) {
-        Record rec = make_record(series[v], cfg, frames, K, v == 0 ? 0 : o.jmi_tags, report.peak);
+        Record rec = make_record(series[v], cfg, frames, K, v == 0 ? 0 : o.jmi_tags);
         rec.profile = profile_run(prof_ctx, prof_pipe, variants[v], std::min(K, o.profile_steps));
         if (v == 1) rec.jmi_overhead = spread_of(overhead);
         report.records.push_back(std::move(rec));
       }
+      report.peak_samples.push_back(ops::measure_peak(ctx));
     }
   }
+  for (const auto& p : report.peak_samples) {
+    report.peak.gflops = std::max(report.peak.gflops, p.gflops);
+    report.peak.gbps = std::max(report.peak.gbps, p.gbps);
+  }
+  for (auto& r : report.records)
+    r.fraction_of_peak = report.peak.gflops > 0 ? r.gflops / report.peak.gflops : 0;
   return report;
 }
 

@@ -81,7 +81,10 @@ struct BenchReport {
   double load_seconds = 0;    // read + validate the ONNX file
   double setup_seconds = 0;   // weights to the device + GEMM tuning
   double warmup_seconds = 0;  // kernel compilation: a 2-step run of every configuration
+  // The peak is measured before the first record and again after every step count; on a
+  // shared machine a probe under load reads low, so `peak` is the highest of `peak_samples`.
   ops::Peak peak;
+  std::vector<ops::Peak> peak_samples;
   std::vector<Record> records;
 };
 

@@ -66,6 +66,8 @@ nlohmann::json to_json(const BenchReport& rep) {
   const auto& o = rep.options;
   nlohmann::json records = nlohmann::json::array();
   for (const auto& r : rep.records) records.push_back(record_json(r));
+  nlohmann::json samples = nlohmann::json::array();
+  for (const auto& p : rep.peak_samples) samples.push_back({{"gflops", p.gflops}, {"gbps", p.gbps}});
   return {
       {"format", "sigcl-bench-1"},
       {"tool", "sigcl"},
@@ -95,7 +97,7 @@ nlohmann::json to_json(const BenchReport& rep) {
       {"load_seconds", rep.load_seconds},
       {"setup_seconds", rep.setup_seconds},
       {"compile_seconds", rep.warmup_seconds},
-      {"peak", {{"gflops", rep.peak.gflops}, {"gbps", rep.peak.gbps}}},
+      {"peak", {{"gflops", rep.peak.gflops}, {"gbps", rep.peak.gbps}, {"samples", samples}}},
       {"flops_formula", kFlopsFormula},
       {"options",
        {{"steps", o.steps},
@@ -122,8 +124,8 @@ void print_report(const BenchReport& rep, std::FILE* out) {
                "load %.2f s, setup (weights + GEMM tuning) %.2f s, kernel compilation "
                "(warm-up) %.2f s: not in FPS\n",
                rep.load_seconds, rep.setup_seconds, rep.warmup_seconds);
-  std::fprintf(out, "peak: %.1f GFLOP/s fp32 FMA, %.1f GB/s copy\n\n", rep.peak.gflops,
-               rep.peak.gbps);
+  std::fprintf(out, "peak: %.1f GFLOP/s fp32 FMA, %.1f GB/s copy (highest of %zu probes)\n\n",
+               rep.peak.gflops, rep.peak.gbps, rep.peak_samples.size());
   std::fprintf(out, "%7s %6s %5s %4s %3s %9s %19s %9s %9s %8s %8s %6s %8s %10s\n", "windows",
                "frames", "steps", "tags", "n", "FPS", "[min - max]", "s/run", "ms/step",
                "win·st/s", "GFLOP/s", "%peak", "peak MiB", "JMI ratio");

@@ -21,33 +21,45 @@ PAPER_RTX3090 = {1000: 55, 100: 547, 20: 2802}  # SiGnature Table 1, FPS
 STYLE = {"sigcl": ("tab:blue", "o"), "onnxruntime": ("tab:orange", "s"), "pytorch": ("tab:green", "^")}
 
 
+def model_of(doc):
+    return os.path.basename(doc["model"] if doc.get("format") == "sigcl-compare-1" else doc["model"]["path"])
+
+
 def series_of(doc):
-    """(label, [(steps, fps, measured)]) lines and the device name of one results file."""
+    """(label, kind, [(steps, fps, measured)]) lines and the device of one results file."""
     fmt = doc.get("format")
     if fmt == "sigcl-compare-1":
         lines = []
         for name, peer in doc["peers"].items():
             pts = [(r["steps"], r["fps"], r["source"] == "direct") for r in peer["results"]]
             lines.append((f"{name} ({doc['windows']} windows)", name, pts))
-        return lines, doc["device"]
+        return lines, device_name(doc["device"], doc.get("platform"))
     if fmt == "sigcl-bench-1":
         by_windows = {}
         for r in doc["records"]:
             if r["jmi_tags"] == 0:
                 by_windows.setdefault(r["windows"], []).append((r["steps"], r["fps"]["median"], True))
         lines = [(f"sigcl ({w} window{'s' if w > 1 else ''})", "sigcl", pts) for w, pts in sorted(by_windows.items())]
-        return lines, doc["device"]["name"]
+        return lines, device_name(doc["device"]["name"], doc["device"].get("platform"))
     raise SystemExit(f"plot_bench: unknown results format {fmt!r} (expected sigcl-compare-1 or sigcl-bench-1)")
+
+
+def device_name(name, platform):
+    short = {"Portable Computing Language": "PoCL"}.get(platform, platform)
+    return f"{name} ({short})" if short else name
 
 
 def plot(docs, out, title=None):
     fig, ax = plt.subplots(figsize=(7, 4.8), dpi=100)
     devices = []
     shade = {}
+    several_models = len({model_of(d) for d in docs}) > 1
     for doc in docs:
         lines, device = series_of(doc)
         devices.append(device)
         for label, kind, pts in lines:
+            if several_models:
+                label += f", {model_of(doc)}"
             pts = sorted(pts)
             color, marker = STYLE.get(kind, ("tab:gray", "D"))
             n = shade.get(kind, 0)
@@ -65,7 +77,7 @@ def plot(docs, out, title=None):
     ax.set_ylabel("FPS (motion frames per second)")
     ax.grid(True, which="both", alpha=0.3)
     device = ", ".join(dict.fromkeys(devices))
-    ax.set_title(title or f"SiGnature throughput on {device}", fontsize=10)
+    ax.set_title(title or f"SiGnature FPS vs DDIM steps on {device}", fontsize=9)
     ax.plot([], [], "o", color="gray", markerfacecolor="white", label="hollow: from the fixed + per-step fit")
     ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
