@@ -21,7 +21,6 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
 PYTHON_PEERS = ("onnxruntime", "pytorch")
 SETTLE_SECONDS = 0.05  # between runs: the last peer's pool threads stop spinning
 
@@ -134,7 +133,7 @@ def measure(args, peers, names, log):
                 t = median(runs[n])
                 entry.update(seconds=t, min_seconds=min(runs[n]), max_seconds=max(runs[n]), repeats=len(runs[n]),
                              fps=o["frames"] / t, source="direct")
-            else:
+            else:  # a fit that predicts no time at all (noise on tiny runs) gives no FPS
                 entry.update(fps=entry["fit_fps"], source="fit")
             o["results"].append(entry)
     return out
@@ -149,13 +148,17 @@ def print_table(report, out=sys.stdout):
           "* = FPS from the fit (not measured at that K)", file=out)
     print(f"{'':18s} {'fixed s':>8s} {'s/step':>8s}" + "".join(f" {'FPS@' + str(k):>11s}" for k in report["steps"]),
           file=out)
+    def cell(value, mark=" "):
+        return f" {value:10.2f}{mark}" if value is not None else f" {'n/a':>10s}{mark}"
+
     for name, p in peers.items():
-        cells = "".join(f" {r['fps']:10.2f}{'*' if r['source'] == 'fit' else ' '}" for r in p["results"])
+        cells = "".join(cell(r["fps"], "*" if r["source"] == "fit" else " ") for r in p["results"])
         print(f"{name:18s} {p['fixed_seconds']:8.3f} {p['per_step_seconds']:8.4f}{cells}", file=out)
     for peer, ratios in report["ratios"].items():
-        print(f"{'sigcl/' + peer:18s} {'':8s} {'':8s}" + "".join(f" {r:10.2f}x" for r in ratios), file=out)
+        print(f"{'sigcl/' + peer:18s} {'':8s} {'':8s}" + "".join(cell(r, "x") for r in ratios), file=out)
     for name, p in peers.items():
-        checks = [(r["steps"], r["fps"], r["fit_fps"]) for r in p["results"] if r["source"] == "direct"]
+        checks = [(r["steps"], r["fps"], r["fit_fps"]) for r in p["results"]
+                  if r["source"] == "direct" and r["fit_fps"] is not None]
         if checks:
             print(f"{name} fit vs direct FPS: " +
                   ", ".join(f"K={k}: {f:.2f} vs {d:.2f} ({f / d - 1:+.1%})" for k, d, f in checks), file=out)
@@ -213,7 +216,8 @@ def main(argv=None):
         "platform": sig.hello["device"]["platform"] if sig else None,
         "windows": args.windows, "frames": frames.pop(), "steps": args.steps,
         "fit_steps": args.fit_steps, "threads": args.threads, "peers": results,
-        "ratios": {p: [s["fps"] / o["fps"] for s, o in zip(results["sigcl"]["results"], results[p]["results"])]
+        "ratios": {p: [s["fps"] / o["fps"] if s["fps"] and o["fps"] else None
+                       for s, o in zip(results["sigcl"]["results"], results[p]["results"])]
                    for p in names if p != "sigcl" and sig},
         "paper_rtx3090_fps": {"1000": 55, "100": 547, "20": 2802},
     }

@@ -220,39 +220,48 @@ BenchReport run_bench(const BenchOptions& o, const std::function<void(const std:
   say("measuring the device peak");
   report.peak_samples.push_back(ops::measure_peak(ctx));
 
-  for (std::size_t s = 0; s < shapes.size(); ++s) {
-    const int frames = frames_of(cfg, shapes[s]);
-    for (int K : o.steps) {
-      auto& variants = requests[s];
+  // Per step count, every (shape, variant) runs once per round, the shapes in rotating order
+  // and untagged/tagged flipping, so that the machine's drifting load reaches all alike and
+  // ratios between window counts or with/without tags are taken within one round.
+  for (int K : o.steps) {
+    for (auto& variants : requests)
       for (auto& r : variants) r.steps = K;
-      std::vector<Series> series(variants.size());
-      std::vector<double> overhead;
-      int repeats = o.repeats;
-      for (int rep = 0; rep < repeats; ++rep) {
-        // Untagged and tagged alternate, the order flipping each round, so that neither always
-        // runs first (warmer caches) or last.
-        double round_seconds = 0;
-        for (std::size_t i = 0; i < variants.size(); ++i) {
-          const std::size_t v = rep % 2 ? variants.size() - 1 - i : i;
-          round_seconds += timed_run(ctx, pipe, variants[v], series[v]);
+    std::vector<std::vector<Series>> series(shapes.size());
+    std::vector<std::vector<double>> overhead(shapes.size());
+    std::size_t runs_per_round = 0;
+    for (std::size_t s = 0; s < shapes.size(); ++s) {
+      series[s].resize(requests[s].size());
+      runs_per_round += requests[s].size();
+    }
+    int repeats = o.repeats;
+    for (int rep = 0; rep < repeats; ++rep) {
+      double round_seconds = 0;
+      for (std::size_t j = 0; j < shapes.size(); ++j) {
+        const std::size_t s = (j + rep) % shapes.size();
+        const std::size_t n = requests[s].size();
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::size_t v = rep % 2 ? n - 1 - i : i;
+          round_seconds += timed_run(ctx, pipe, requests[s][v], series[s][v]);
         }
-        if (variants.size() == 2)
-          overhead.push_back(series[1].seconds.back() / series[0].seconds.back());
-        if (rep == 0 && round_seconds > 0)
-          repeats = std::clamp(int(o.budget_seconds / round_seconds), 1, o.repeats);
-        char line[160];
-        std::snprintf(line, sizeof line, "%d windows, %d steps: round %d/%d, %.2f s",
-                      series[0].windows, K, rep + 1, repeats, round_seconds);
-        say(line);
+        if (n == 2) overhead[s].push_back(series[s][1].seconds.back() / series[s][0].seconds.back());
       }
-      for (std::size_t v = 0; v < series.size(); ++v) {
-        Record rec = make_record(series[v], cfg, frames, K, v == 0 ? 0 : o.jmi_tags);
-        rec.profile = profile_run(prof_ctx, prof_pipe, variants[v], std::min(K, o.profile_steps));
-        if (v == 1) rec.jmi_overhead = spread_of(overhead);
+      // --budget is per record: a round holds runs_per_round of them.
+      if (rep == 0 && round_seconds > 0)
+        repeats = std::clamp(int(o.budget_seconds * runs_per_round / round_seconds), 1, o.repeats);
+      char line[160];
+      std::snprintf(line, sizeof line, "%d steps: round %d/%d, %.2f s", K, rep + 1, repeats,
+                    round_seconds);
+      say(line);
+    }
+    for (std::size_t s = 0; s < shapes.size(); ++s)
+      for (std::size_t v = 0; v < series[s].size(); ++v) {
+        Record rec = make_record(series[s][v], cfg, frames_of(cfg, shapes[s]), K,
+                                 v == 0 ? 0 : o.jmi_tags);
+        rec.profile = profile_run(prof_ctx, prof_pipe, requests[s][v], std::min(K, o.profile_steps));
+        if (v == 1) rec.jmi_overhead = spread_of(overhead[s]);
         report.records.push_back(std::move(rec));
       }
-      report.peak_samples.push_back(ops::measure_peak(ctx));
-    }
+    report.peak_samples.push_back(ops::measure_peak(ctx));
   }
   for (const auto& p : report.peak_samples) {
     report.peak.gflops = std::max(report.peak.gflops, p.gflops);

@@ -15,9 +15,11 @@ TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one ru
   INFO("bench/compare needs " + root + "/.venv with onnxruntime: run tools/venv.sh first");
   REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
 
+  // K = 4 is also a fit point, so the fit passes through its median (no extrapolation from
+  // millisecond runs, which noise can send below zero).
   const std::string json = test::temp_dir() + "/compare.json";
   const auto r = test::run_command(root + "/bench/compare --model " + root +
-                                   "/tests/data/tiny.onnx --windows 2 --steps 4 --fit-steps 1,2"
+                                   "/tests/data/tiny.onnx --windows 2 --steps 4 --fit-steps 1,4"
                                    " --repeats 1 --sigcl " + SIGCL_CLI +
                                    " --json " + json);
   INFO(r.output);

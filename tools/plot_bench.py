@@ -52,9 +52,11 @@ def device_name(name, platform):
 def plot(docs, out, title=None):
     fig, ax = plt.subplots(figsize=(7, 4.8), dpi=100)
     devices = []
-    shade = {}
+    shade = {}  # later lines of the same peer are paler
     several_models = len({model_of(d) for d in docs}) > 1
-    for doc in docs:
+    any_fit = False
+    for index, doc in enumerate(docs):
+        style = ("-", "--", ":", "-.")[index % 4]  # one line style per results file
         lines, device = series_of(doc)
         devices.append(device)
         for label, kind, pts in lines:
@@ -65,8 +67,10 @@ def plot(docs, out, title=None):
             n = shade.get(kind, 0)
             shade[kind] = n + 1
             alpha = max(0.35, 1.0 - 0.25 * n)
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], color=color, alpha=alpha, lw=1.5, label=label)
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, color=color, alpha=alpha, lw=1.5,
+                    label=label)
             for k, fps, measured in pts:
+                any_fit |= not measured
                 ax.plot(k, fps, marker=marker, color=color, alpha=alpha, ms=7,
                         markerfacecolor=color if measured else "white")
     ks = sorted(PAPER_RTX3090)
@@ -78,7 +82,8 @@ def plot(docs, out, title=None):
     ax.grid(True, which="both", alpha=0.3)
     device = ", ".join(dict.fromkeys(devices))
     ax.set_title(title or f"SiGnature FPS vs DDIM steps on {device}", fontsize=9)
-    ax.plot([], [], "o", color="gray", markerfacecolor="white", label="hollow: from the fixed + per-step fit")
+    if any_fit:
+        ax.plot([], [], "o", color="gray", markerfacecolor="white", label="hollow: from the fixed + per-step fit")
     ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
     tmp = out + ".tmp.png"
