@@ -33,3 +33,14 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
 $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+
+# libopenblas0-pthread is for the PyTorch peer of bench/compare, which loads it through
+# LD_LIBRARY_PATH. Installing it makes Debian's alternatives switch libblas.so.3 and
+# liblapack.so.3 to OpenBLAS for every program; keep the reference BLAS the default, which
+# tools/test_reference.py needs to regenerate tests/data byte for byte.
+for lib in blas lapack; do
+  ref="/usr/lib/x86_64-linux-gnu/$lib/lib$lib.so.3"
+  if [ -e "$ref" ]; then
+    $sudo update-alternatives --quiet --set "lib$lib.so.3-x86_64-linux-gnu" "$ref"
+  fi
+done
