@@ -32,15 +32,28 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 
-# libopenblas0-pthread is for the PyTorch peer of bench/compare, which loads it through
-# LD_LIBRARY_PATH. Installing it makes Debian's alternatives switch libblas.so.3 and
-# liblapack.so.3 to OpenBLAS for every program; keep the reference BLAS the default, which
-# tools/test_reference.py needs to regenerate tests/data byte for byte.
-for lib in blas lapack; do
-  ref="/usr/lib/x86_64-linux-gnu/$lib/lib$lib.so.3"
-  if [ -e "$ref" ]; then
-    $sudo update-alternatives --quiet --set "lib$lib.so.3-x86_64-linux-gnu" "$ref"
-  fi
-done
+# libopenblas0-pthread is only for the PyTorch peer of bench/compare, which loads it through
+# LD_LIBRARY_PATH. Installing it would make Debian's alternatives switch libblas.so.3 and
+# liblapack.so.3 to OpenBLAS for every program on the machine, so the system's choice from
+# before it came is put back (tools/test_reference.py regenerates tests/data byte for byte with
+# the BLAS torch is tested with here, the reference one).
+openblas="libopenblas0-pthread"
+others=()
+for p in "${missing[@]}"; do [ "$p" = "$openblas" ] || others+=("$p"); done
+if [ ${#others[@]} -gt 0 ]; then
+  $sudo apt-get install -y -qq --no-install-recommends "${others[@]}" >/dev/null
+fi
+if [ ${#others[@]} -ne ${#missing[@]} ]; then
+  declare -A before=()
+  for lib in blas lapack; do
+    link="lib$lib.so.3-x86_64-linux-gnu"
+    before[$lib]="$(update-alternatives --query "$link" 2>/dev/null | sed -n 's/^Value: //p')"
+  done
+  $sudo apt-get install -y -qq --no-install-recommends "$openblas" >/dev/null
+  for lib in blas lapack; do
+    if [ -n "${before[$lib]}" ]; then
+      $sudo update-alternatives --quiet --set "lib$lib.so.3-x86_64-linux-gnu" "${before[$lib]}"
+    fi
+  done
+fi
