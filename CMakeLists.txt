@@ -23,6 +23,21 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
+# Sanitizer and fuzz builds (fuzz/README.md), each in a build folder of its own. The whole
+# project (engine, CLI, tests) gets ASan + UBSan with no recovery: the first report fails.
+option(SIGCL_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SIGCL_FUZZ "Build the libFuzzer harnesses of fuzz/ (needs clang; implies SIGCL_SANITIZE)" OFF)
+if(SIGCL_SANITIZE OR SIGCL_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SIGCL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SIGCL_FUZZ needs clang for libFuzzer: configure with CC=clang-14 CXX=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library object
+endif()
+
 # Every kernels/*.cl file is compiled into the binary; CMake regenerates the table when any changes.
 file(GLOB SIGCL_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
 set(SIGCL_EMBEDDED_CPP ${CMAKE_BINARY_DIR}/generated/embedded_kernels.cpp)
@@ -68,3 +83,7 @@ if(SIGCL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Fuzz harnesses: libFuzzer binaries with SIGCL_FUZZ, and (with the tests) the replay of the
+# committed corpus and regression inputs as ctests.
+add_subdirectory(fuzz)

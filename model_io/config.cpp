@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <unordered_set>
 
+#include "host/io/input_file.h"
+#include "host/io/json_input.h"
 #include "host/motion/skeleton.h"
 #include "model_io/limits.h"
 #include "model_io/refuse.h"
@@ -27,8 +29,17 @@ struct Reader {
     return it->second;
   }
 
+  // `value` is cut and its control characters escaped: a hostile file's metadata is shown, not
+  // pasted, so the message stays one short line.
   [[noreturn]] void bad(const std::string& key, const std::string& value, const std::string& expected) const {
-    refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is '" + value + "', expected " + expected);
+    const std::string shown = io::quoted(value, 60);
+    refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is '" + shown.substr(1, shown.size() - 2) +
+                     "', expected " + expected);
+  }
+
+  // A JSON value of the metadata, with the nesting and size limits of every JSON sigcl reads.
+  nlohmann::json json(const std::string& key) const {
+    return io::parse_json(text(key), path + ": metadata key '" + kPrefix + key + "'");
   }
 
   int integer(const std::string& key, int min = 1, int max = kMaxHyperParameter) const {
@@ -52,9 +63,11 @@ struct Reader {
 
 std::vector<AudioConvSpec> parse_convs(const Reader& r) {
   const std::string& s = r.text("audio_convs");
-  const auto j = nlohmann::json::parse(s, nullptr, /*allow_exceptions=*/false);
+  const auto j = r.json("audio_convs");
   const char* expected = "a JSON array of [kernel, stride, pad, out_channels]";
   if (!j.is_array() || j.empty()) r.bad("audio_convs", s, expected);
+  if (j.size() > static_cast<std::size_t>(kMaxAudioConvs))
+    r.bad("audio_convs", s, "at most " + std::to_string(kMaxAudioConvs) + " convs");
   std::vector<AudioConvSpec> convs;
   for (const auto& c : j) {
     if (!c.is_array() || c.size() != 4) r.bad("audio_convs", s, expected);
@@ -88,7 +101,7 @@ Config parse_config(const Metadata& meta, const std::string& path) {
   c.d_text = r.integer("d_text");
   c.d_model = r.integer("d_model");
   r.require_equal("d_model", c.d_model, c.d_motion + c.d_audio + c.d_text, "d_motion + d_audio + d_text");
-  c.n_layers = r.integer("n_layers");
+  c.n_layers = r.integer("n_layers", 1, kMaxLayers);
   c.n_heads = r.integer("n_heads");
   if (c.d_model % c.n_heads != 0)
     r.bad("n_heads", std::to_string(c.n_heads), "a divisor of d_model = " + std::to_string(c.d_model));
@@ -129,11 +142,11 @@ Config parse_config(const Metadata& meta, const std::string& path) {
 std::vector<std::string> parse_vocab(const Metadata& meta, const Config& config, const std::string& path) {
   const Reader r{meta, path};
   const std::string& s = r.text("vocab");
-  const auto j = nlohmann::json::parse(s, nullptr, /*allow_exceptions=*/false);
+  const auto j = r.json("vocab");
   const std::string expected = "a JSON array of " + std::to_string(config.vocab_size) +
                                " distinct strings starting \"<pad>\", \"<unk>\"";
   if (!j.is_array() || j.size() != static_cast<std::size_t>(config.vocab_size))
-    r.bad("vocab", s.substr(0, 40) + (s.size() > 40 ? "..." : ""), expected);
+    r.bad("vocab", s, expected);
   std::vector<std::string> vocab;
   vocab.reserve(j.size());
   for (const auto& w : j) {

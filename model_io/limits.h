@@ -12,6 +12,10 @@ constexpr std::int64_t kMaxTensorElements = std::int64_t{1} << 30;
 constexpr int kMaxTensorRank = 8;
 // Any width, length or count in the metadata; keeps every derived shape inside int arithmetic.
 constexpr int kMaxHyperParameter = 1 << 20;
+// Counts that multiply the tensors a file must name (16 per layer, 2 per conv): the list of
+// expected tensors is built before any is read, so these keep a tiny file from making it huge.
+constexpr int kMaxLayers = 1024;
+constexpr int kMaxAudioConvs = 64;
 // Tensors start on this boundary so kernels and SIMD code may assume it.
 constexpr std::size_t kTensorAlignment = 64;
 

@@ -1,6 +1,7 @@
 #include "model_io/model.h"
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "model_io/graph_checks.h"
@@ -130,23 +131,32 @@ Model load_model(const std::string& path) {
   for (std::size_t i = 0; i < m.vocab.size(); ++i) m.token_ids_.emplace(m.vocab[i], static_cast<int>(i));
   check_signature(g, m.config, path);
 
-  const InitializerIndex index = index_initializers(g, path);
   const auto specs = expected_tensors(m.config);
+  // The total the config implies is checked before any tensor is looked at.
+  std::uint64_t total_bytes = 0;
+  for (const auto& spec : specs)
+    total_bytes += static_cast<std::uint64_t>(checked_numel(spec.shape, path, spec.name)) * sizeof(float);
+  if (total_bytes > kMaxTotalTensorBytes)
+    refuse(path, "the config's tensors need " + std::to_string(total_bytes) + " bytes, more than the limit of " +
+                     std::to_string(kMaxTotalTensorBytes));
+  const InitializerIndex index = index_initializers(g, path);
   std::set<std::string> expected;
   for (const auto& s : specs) expected.insert(s.name);
   refuse_unexpected(g, expected, path);
 
   // Aliases share one copy: decode each stored initializer once.
   std::map<const onnx::TensorProto*, std::shared_ptr<const Tensor>> decoded;
+  // The model file itself counts once even if a tensor's external data points into it.
   std::set<std::string> external_files;
-  std::uint64_t total_bytes = 0;
+  {
+    std::error_code ec;
+    const auto self = std::filesystem::canonical(path, ec);
+    if (!ec) external_files.insert(self.string());
+  }
   for (const auto& spec : specs) {
     const onnx::TensorProto& t = find_checked(index, spec, path);
     auto& slot = decoded[&t];
     if (!slot) {
-      total_bytes += static_cast<std::uint64_t>(checked_numel(spec.shape, path, spec.name)) * 4;
-      if (total_bytes > kMaxTotalTensorBytes)
-        refuse(path, "tensors exceed " + std::to_string(kMaxTotalTensorBytes) + " bytes in total");
       Decoded d = decode_tensor(t, path);
       check_finite(*d.tensor, spec.name, path);
       if (!d.external_file.empty() && external_files.insert(d.external_file).second) m.file_bytes += d.external_file_bytes;

@@ -32,14 +32,21 @@ std::uint64_t parse_u64(const std::string& s, const std::string& path, const std
 }
 
 template <typename Field>
-void copy_typed(const Field& values, Tensor& out, const onnx::TensorProto& t, const std::string& path) {
-  if (static_cast<std::int64_t>(values.size()) != out.numel())
+void check_typed_count(const Field& values, std::int64_t numel, const std::vector<std::int64_t>& dims,
+                       const onnx::TensorProto& t, const std::string& path) {
+  if (static_cast<std::int64_t>(values.size()) != numel)
     refuse(path, label(t) + " has " + std::to_string(values.size()) + " values, expected " +
-                     std::to_string(out.numel()) + " for shape " + shape_string(out.shape));
-  std::memcpy(out.mutable_data(), values.data(), out.bytes());
+                     std::to_string(numel) + " for shape " + shape_string(dims));
 }
 
-void read_external_into(const onnx::TensorProto& t, Tensor& out, const std::string& path, Decoded& d) {
+template <typename Field>
+void copy_typed(const Field& values, Tensor& out) {
+  if (out.bytes() != 0) std::memcpy(out.mutable_data(), values.data(), out.bytes());  // data() may be null
+}
+
+// Where an external tensor's bytes are, checked against the data file before anything is
+// allocated for them.
+ExternalRef external_ref(const onnx::TensorProto& t, std::uint64_t bytes, const std::string& path) {
   std::string location;
   std::uint64_t offset = 0;
   std::int64_t length = -1;
@@ -50,10 +57,7 @@ void read_external_into(const onnx::TensorProto& t, Tensor& out, const std::stri
     else if (kv.key() == "length")
       length = static_cast<std::int64_t>(std::min<std::uint64_t>(parse_u64(kv.value(), path, what), INT64_MAX));
   }
-  const ExternalRef ref = resolve_external(path, t.name(), location, offset, length, out.bytes());
-  read_external(path, t.name(), ref, out.mutable_data());
-  d.external_file = ref.file.string();
-  d.external_file_bytes = ref.file_bytes;
+  return resolve_external(path, t.name(), location, offset, length, bytes);
 }
 
 }  // namespace
@@ -94,25 +98,42 @@ Decoded decode_tensor(const onnx::TensorProto& t, const std::string& path) {
   const DType dtype = tensor_dtype(t, path);
   auto dims = tensor_dims(t, path);
   const std::int64_t numel = checked_numel(dims, path, t.name());
+  const std::uint64_t bytes = static_cast<std::uint64_t>(numel) * dtype_size(dtype);
   if (t.has_segment()) refuse(path, label(t) + " is segmented, which is not supported");
+  // The data must be there before its storage is allocated: a small file declaring a huge
+  // shape is refused without reserving memory for it.
   Decoded d;
+  ExternalRef ref;
+  const bool external = t.data_location() == onnx::TensorProto::EXTERNAL;
+  if (external) {
+    ref = external_ref(t, bytes, path);
+  } else if (t.has_raw_data()) {
+    if (t.raw_data().size() != bytes)
+      refuse(path, label(t) + " has " + std::to_string(t.raw_data().size()) + " bytes of raw_data, expected " +
+                       std::to_string(bytes) + " for " + dtype_name(dtype) + " " + shape_string(dims));
+  } else if (dtype == DType::f32) {
+    check_typed_count(t.float_data(), numel, dims, t, path);
+  } else if (dtype == DType::i32) {
+    check_typed_count(t.int32_data(), numel, dims, t, path);
+  } else {
+    check_typed_count(t.int64_data(), numel, dims, t, path);
+  }
   d.tensor = std::make_shared<Tensor>(t.name(), dtype, std::move(dims), numel);
   Tensor& out = *d.tensor;
-  if (t.data_location() == onnx::TensorProto::EXTERNAL) {
-    read_external_into(t, out, path, d);
+  if (external) {
+    read_external(path, t.name(), ref, out.mutable_data());
+    d.external_file = ref.file.string();
+    d.external_file_bytes = ref.file_bytes;
     to_host_order(out.mutable_data(), out.bytes(), dtype_size(dtype));
   } else if (t.has_raw_data()) {
-    if (t.raw_data().size() != out.bytes())
-      refuse(path, label(t) + " has " + std::to_string(t.raw_data().size()) + " bytes of raw_data, expected " +
-                       std::to_string(out.bytes()) + " for " + dtype_name(dtype) + " " + shape_string(out.shape));
     std::memcpy(out.mutable_data(), t.raw_data().data(), out.bytes());
     to_host_order(out.mutable_data(), out.bytes(), dtype_size(dtype));
   } else if (dtype == DType::f32) {
-    copy_typed(t.float_data(), out, t, path);
+    copy_typed(t.float_data(), out);
   } else if (dtype == DType::i32) {
-    copy_typed(t.int32_data(), out, t, path);
+    copy_typed(t.int32_data(), out);
   } else {
-    copy_typed(t.int64_data(), out, t, path);
+    copy_typed(t.int64_data(), out);
   }
   return d;
 }

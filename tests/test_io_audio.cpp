@@ -38,7 +38,7 @@ double tone_power(const std::vector<float>& x, int rate, double hz) {
 
 }  // namespace
 
-TEST_CASE("audio: WAV, FLAC and OGG at any rate are mixed to mono and resampled", "[io][audio]") {
+TEST_CASE("audio: WAV, AIFF and FLAC at any rate are mixed to mono and resampled", "[io][audio]") {
   const std::string dir = test::temp_dir();
   struct Case {
     const char* name;
@@ -48,7 +48,8 @@ TEST_CASE("audio: WAV, FLAC and OGG at any rate are mixed to mono and resampled"
   const Case cases[] = {{"a.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 44100},
                         {"b.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 16000},
                         {"c.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 48000},
-                        {"d.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 22050},
+                        {"d.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_16, 22050},
+                        {"f.w64", SF_FORMAT_W64 | SF_FORMAT_DOUBLE, 32000},
                         {"e.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_24, 24000}};
   for (const Case& c : cases) {
     INFO(c.name);
@@ -89,6 +90,17 @@ TEST_CASE("audio: empty, truncated, unknown and missing files are refused naming
   const std::string flac = test::read_bytes(test::write_sound(dir + "/full.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16,
                                                               16000, 1, stereo_sine(16000, 2.0, 200)));
   check_input_error([&] { decode_audio(flac.substr(0, flac.size() / 2), "cut.flac", 24000); }, {"cut.flac"});
+}
+
+TEST_CASE("audio: Ogg, MP3-in-WAV and other compressed formats are refused with what is read", "[io][audio]") {
+  const std::string dir = test::temp_dir();
+  const auto ogg = test::write_sound(dir + "/a.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 22050, 1, std::vector<float>(2205, 0.1f));
+  check_input_error([&] { load_audio(ogg, 24000); }, {"a.ogg", "not a readable audio file", "WAV", "FLAC", "convert"});
+  const auto adpcm = test::write_sound(dir + "/b.wav", SF_FORMAT_WAV | SF_FORMAT_IMA_ADPCM, 22050, 1,
+                                       std::vector<float>(2205, 0.1f));
+  check_input_error([&] { load_audio(adpcm, 24000); }, {"b.wav", "compressed samples", "PCM"});
+  const auto au = test::write_sound(dir + "/c.au", SF_FORMAT_AU | SF_FORMAT_PCM_16, 8000, 1, std::vector<float>(800, 0.1f));
+  check_input_error([&] { load_audio(au, 24000); }, {"c.au", "not a readable audio file"});
 }
 
 TEST_CASE("audio: NaN or infinite samples are refused with their position", "[io][audio]") {

@@ -1,10 +1,12 @@
 // `sigcl`: the command-line front end. Exit codes: 0 success, 1 runtime failure (device, I/O),
-// 2 bad input (a flag, a file, a device name).
+// 2 bad input (a flag, a file, a device name), 3 out of memory (the device refused an
+// allocation, or the request cannot fit it), 4 a kernel the device's compiler refused.
 #include <iostream>
 
 #include "host/cli/commands.h"
 #include "host/common/error.h"
 #include "host/runtime/cl_check.h"
+#include "host/runtime/failure.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -23,12 +25,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
-  } catch (const sigcl::InputError& e) {
-    std::cerr << "sigcl: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
-    std::cerr << "sigcl: " << e.what() << "\n";
-    return 1;
+    const sigcl::cl::Failure f = sigcl::cl::describe_failure(e);
+    std::cerr << "sigcl: " << f.line << "\n";
+    return f.exit_code;
   }
   return 0;
 }

@@ -3,9 +3,11 @@
 // the bytes go to a temporary file in the same folder, are flushed to disk, then renamed over
 // the target. On any failure the temporary file is removed and the target is left untouched.
 #include <functional>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace sigcl::io {
 
@@ -15,5 +17,27 @@ void write_file_atomic(const std::string& path, std::string_view bytes);
 
 // As above with the content produced by `produce`; if it throws, nothing is created.
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& produce);
+
+// Several files that appear together or not at all: add() writes each to a temporary file beside
+// its target (flushed to disk) and commit() renames them all into place. Until commit, a failure
+// or the set's destruction removes every temporary and leaves every target as it was. (The
+// renames themselves are not one step: a rename failing between two of them, which writable
+// folders of one file system do not do, would leave the earlier ones done.)
+class AtomicFileSet {
+ public:
+  AtomicFileSet();
+  ~AtomicFileSet();
+  AtomicFileSet(const AtomicFileSet&) = delete;
+  AtomicFileSet& operator=(const AtomicFileSet&) = delete;
+
+  void add(const std::string& path, std::string_view bytes);  // errors as write_file_atomic
+  void commit();
+  const std::vector<std::string>& paths() const { return paths_; }
+
+ private:
+  struct Staged;
+  std::vector<std::unique_ptr<Staged>> staged_;
+  std::vector<std::string> paths_;
+};
 
 }  // namespace sigcl::io

@@ -3,7 +3,9 @@
 #include <sndfile.h>
 #include <soxr.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -57,9 +59,37 @@ void check_wav_complete(std::string_view b, const std::string& origin) {
                                std::to_string(b.size() - at - 8));
       return;
     }
-    at += 8 + len + (len & 1);
+    at += 8 + std::size_t(len) + (len & 1);  // in size_t: 8 + 0xFFFFFFF8 must not wrap to 0
   }
 }
+
+// The containers sigcl hands to libsndfile, told by their first bytes. libsndfile also reads
+// MP3, Ogg Vorbis/Opus and a score of rare formats through decoders sigcl cannot vouch for on
+// hostile files (an Ogg header leaks in libvorbis; see docs/decisions.md): those are refused.
+const char* container(std::string_view b) {
+  auto at = [&](std::size_t pos, std::string_view magic) { return b.size() >= pos + magic.size() && b.substr(pos, magic.size()) == magic; };
+  if ((at(0, "RIFF") || at(0, "RIFX") || at(0, "RF64")) && at(8, "WAVE")) return "WAV";
+  if (at(0, std::string_view("riff\x2e\x91\xcf\x11\xa5\xd6\x28\xdb\x04\xc1\x00\x00", 16))) return "Wave64";
+  if (at(0, "FORM") && (at(8, "AIFF") || at(8, "AIFC"))) return "AIFF";
+  if (at(0, "fLaC")) return "FLAC";
+  return nullptr;
+}
+
+// Sample encodings with simple decoders: PCM, float and the two G.711 laws (FLAC reports PCM).
+bool plain_samples(int format) {
+  switch (format & SF_FORMAT_SUBMASK) {
+    case SF_FORMAT_PCM_S8: case SF_FORMAT_PCM_16: case SF_FORMAT_PCM_24: case SF_FORMAT_PCM_32:
+    case SF_FORMAT_PCM_U8: case SF_FORMAT_FLOAT: case SF_FORMAT_DOUBLE: case SF_FORMAT_ULAW:
+    case SF_FORMAT_ALAW:
+      return true;
+    default:
+      return false;
+  }
+}
+
+constexpr const char* kReadable =
+    "sigcl reads WAV, Wave64, AIFF (PCM, float, u-law or A-law samples) and FLAC; convert other formats "
+    "first, e.g. ffmpeg -i in.ogg out.flac";
 
 }  // namespace
 
@@ -67,6 +97,7 @@ std::vector<float> resample_audio(const std::vector<float>& in, int from_rate, i
   if (from_rate == to_rate || in.empty()) return in;
   const double ratio = static_cast<double>(to_rate) / from_rate;
   std::vector<float> out(static_cast<std::size_t>(std::floor(in.size() * ratio + 0.5)));
+  if (out.empty()) return out;  // less than one output sample; libsoxr crashes on no output buffer
   std::size_t done = 0;
   const soxr_io_spec_t io = soxr_io_spec(SOXR_FLOAT32_I, SOXR_FLOAT32_I);
   const soxr_quality_spec_t q = soxr_quality_spec(SOXR_HQ, 0);
@@ -79,13 +110,23 @@ std::vector<float> resample_audio(const std::vector<float>& in, int from_rate, i
 
 Audio decode_audio(std::string_view bytes, const std::string& origin, int target_rate) {
   if (target_rate < 1) throw std::invalid_argument("decode_audio: target rate must be positive");
-  if (bytes.empty()) fail_input(origin, "empty file, expected audio (WAV, FLAC or OGG)");
+  if (bytes.empty()) fail_input(origin, "empty file, expected audio (WAV, AIFF or FLAC)");
+  const char* kind = container(bytes);
+  if (!kind) fail_input(origin, std::string("not a readable audio file: ") + kReadable);
   check_wav_complete(bytes, origin);
   Memory mem{bytes.data(), static_cast<sf_count_t>(bytes.size()), 0};
   SF_VIRTUAL_IO vio{mem_length, mem_seek, mem_read, mem_write, mem_tell};
   SF_INFO info{};
   std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> sf(sf_open_virtual(&vio, SFM_READ, &info, &mem), &sf_close);
-  if (!sf) fail_input(origin, std::string("not a readable audio file (WAV, FLAC, OGG): ") + sf_strerror(nullptr));
+  if (!sf) fail_input(origin, std::string("not a readable audio file (") + kind + "): " + sf_strerror(nullptr));
+  if (!plain_samples(info.format))
+    fail_input(origin, std::string("the ") + kind + " file holds compressed samples (format 0x" +
+                           [&] {
+                             char hex[16];
+                             std::snprintf(hex, sizeof hex, "%04x", info.format & SF_FORMAT_SUBMASK);
+                             return std::string(hex);
+                           }() +
+                           "); " + kReadable);
   if (info.channels < 1 || info.channels > kMaxAudioChannels)
     fail_input(origin, std::to_string(info.channels) + " channels, expected 1.." + std::to_string(kMaxAudioChannels));
   if (info.samplerate < 1 || info.samplerate > kMaxAudioRate)
@@ -97,11 +138,17 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
     fail_input(origin, number_text(seconds) + " s of audio, more than the limit of " +
                            std::to_string(static_cast<int>(kMaxAudioSeconds)) + " s");
 
+  if (info.frames > kMaxDecodedAudioSamples)
+    fail_input(origin, std::to_string(info.frames) + " samples per channel at " + std::to_string(info.samplerate) +
+                           " Hz, more than the limit of " + std::to_string(kMaxDecodedAudioSamples) +
+                           " (resample it to a lower rate first)");
+
   Audio a;
   a.source_rate = info.samplerate;
   a.source_channels = info.channels;
   a.source_frames = info.frames;
-  std::vector<float> mono(static_cast<std::size_t>(info.frames));
+  std::vector<float> mono;
+  mono.reserve(static_cast<std::size_t>(std::min<sf_count_t>(info.frames, 1 << 20)));  // grows with the data
   std::vector<float> chunk(static_cast<std::size_t>(4096) * info.channels);
   sf_count_t got = 0;
   while (got < info.frames) {
@@ -117,7 +164,7 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
                                  number_text(v) + ", expected a finite value");
         sum += v;
       }
-      mono[static_cast<std::size_t>(got + i)] = static_cast<float>(sum / info.channels);
+      mono.push_back(static_cast<float>(sum / info.channels));
     }
     got += k;
   }
@@ -128,6 +175,9 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
                            std::to_string(got) + " could be read");
   a.sample_rate = target_rate;
   a.samples = resample_audio(mono, info.samplerate, target_rate);
+  if (a.samples.empty())
+    fail_input(origin, std::to_string(info.frames) + " samples at " + std::to_string(info.samplerate) +
+                           " Hz are shorter than one sample at the model's " + std::to_string(target_rate) + " Hz");
   return a;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
-// Speech audio: WAV, FLAC, OGG/Vorbis (whatever libsndfile reads), any rate and channel count,
-// mixed to mono and resampled with libsoxr (high quality) to the model's rate.
+// Speech audio: WAV (RIFF, RIFX, RF64), Wave64, AIFF with PCM, float, u-law or A-law samples,
+// and FLAC, at any rate and channel count, decoded by libsndfile, mixed to mono and resampled
+// with libsoxr (high quality) to the model's rate. Other formats libsndfile knows (Ogg, MP3,
+// ADPCM, ...) are refused: their decoders are not trusted with hostile files.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -11,6 +13,10 @@ namespace sigcl::io {
 constexpr double kMaxAudioSeconds = 3600;      // one hour of speech per file
 constexpr int kMaxAudioChannels = 64;
 constexpr int kMaxAudioRate = 768000;
+// What decoding may hold in memory before resampling: 2^28 mono samples (1 GiB of float), an
+// hour at 74 kHz. The header's frame count is not trusted for the allocation: a FLAC header may
+// claim 2^36 samples in a file of a few bytes; memory grows only as samples actually decode.
+constexpr std::int64_t kMaxDecodedAudioSamples = std::int64_t(1) << 28;
 
 struct Audio {
   std::vector<float> samples;  // mono, at sample_rate
@@ -20,8 +26,9 @@ struct Audio {
   std::int64_t source_frames = 0;
 };
 
-// `bytes` is the whole file. Empty, truncated or unreadable files, unknown formats, NaN/inf
-// samples and audio longer than kMaxAudioSeconds are InputErrors naming `origin`.
+// `bytes` is the whole file. Empty, truncated or unreadable files, other formats, NaN/inf
+// samples, audio longer than kMaxAudioSeconds or above kMaxDecodedAudioSamples are InputErrors
+// naming `origin`.
 Audio decode_audio(std::string_view bytes, const std::string& origin, int target_rate);
 Audio load_audio(const std::string& path, int target_rate);
 

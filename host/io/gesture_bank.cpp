@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <unordered_set>
 
 #include "host/io/input_file.h"
 #include "host/io/json_input.h"
@@ -84,6 +85,7 @@ GestureBank GestureBank::parse(const std::string& text, const std::string& folde
   const std::size_t n = list.array_size(kMaxBankGestures);
   GestureBank bank;
   bank.folder_ = folder;
+  std::unordered_set<std::string> ids, names;  // gesture_key forms, for the uniqueness rule
   for (std::size_t i = 0; i < n; ++i) {
     const JsonField e = list.at(i);
     if (!e.is_object()) e.fail("an object {\"id\", \"name\", \"file\"}");
@@ -93,6 +95,9 @@ GestureBank GestureBank::parse(const std::string& text, const std::string& folde
     g.file = e.at("file").as_string();
     const std::string where = origin + ": " + e.path();
     if (gesture_key(g.id).empty() || gesture_key(g.name).empty()) fail_input(where, "id and name must not be empty");
+    if (g.id.size() > kMaxGestureNameChars || g.name.size() > kMaxGestureNameChars)
+      fail_input(where, "id and name must be at most " + std::to_string(kMaxGestureNameChars) + " bytes");
+    if (g.file.find('\0') != std::string::npos) fail_input(where + ".file", "the path holds a NUL character");
     g.path = resolve_inside(folder, g.file, where + ".file");
     if (e.has("mask")) {
       const JsonField m = e.at("mask");
@@ -102,10 +107,8 @@ GestureBank GestureBank::parse(const std::string& text, const std::string& folde
       if (names.empty()) fail_input(where + ".mask", "expected at least one joint name");
       g.mask = parse_joint_mask(names, where + ".mask");
     }
-    for (const auto& other : bank.gestures_) {
-      if (gesture_key(other.id) == gesture_key(g.id)) fail_input(where, "id " + io::quoted(g.id) + " appears twice");
-      if (gesture_key(other.name) == gesture_key(g.name)) fail_input(where, "name " + io::quoted(g.name) + " appears twice");
-    }
+    if (!ids.insert(gesture_key(g.id)).second) fail_input(where, "id " + io::quoted(g.id) + " appears twice");
+    if (!names.insert(gesture_key(g.name)).second) fail_input(where, "name " + io::quoted(g.name) + " appears twice");
     bank.gestures_.push_back(std::move(g));
   }
   return bank;
@@ -119,8 +122,11 @@ GestureBank GestureBank::load(const std::string& folder) {
 
 const Gesture& GestureBank::find(const std::string& query, const std::string& where) const {
   const std::string q = gesture_key(query);
+  // Ids first: one gesture's name may read as another's id ("2"), and a tag names ids.
   for (const auto& g : gestures_)
-    if (q == gesture_key(g.id) || q == gesture_key(g.name) || q == gesture_key(g.id + " " + g.name)) return g;
+    if (q == gesture_key(g.id)) return g;
+  for (const auto& g : gestures_)
+    if (q == gesture_key(g.name) || q == gesture_key(g.id + " " + g.name)) return g;
   const auto space = q.find(' ');
   if (space != std::string::npos) {  // "1133 FIST PUNCH" with another wording of the name
     const std::string lead = q.substr(0, space), rest = q.substr(space + 1);

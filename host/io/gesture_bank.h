@@ -14,6 +14,8 @@
 namespace sigcl::io {
 
 constexpr std::size_t kMaxBankGestures = 10000;
+// An id or a name is a label, not a text: it is compared (edit distance) with every tag.
+constexpr std::size_t kMaxGestureNameChars = 200;
 
 struct Gesture {
   std::string id;
@@ -36,8 +38,9 @@ class GestureBank {
   const std::vector<Gesture>& gestures() const { return gestures_; }
   const std::string& folder() const { return folder_; }
 
-  // The gesture a tag names: its id, its name, or "id name" (as the paper's inline tags write
-  // them, "1133 FIST PUNCH"), or a leading id followed by other words; compared by gesture_key.
+  // The gesture a tag names: its id (ids are tried first), its name, or "id name" (as the
+  // paper's inline tags write them, "1133 FIST PUNCH"), or a leading id followed by other
+  // words; compared by gesture_key.
   // Unknown: an InputError naming the tag (`where`), the query and the closest bank names.
   const Gesture& find(const std::string& query, const std::string& where) const;
   // The clip of a gesture, loaded now (resampled to 30 FPS, rot6d).

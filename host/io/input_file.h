@@ -16,8 +16,15 @@ constexpr std::size_t kMaxInputFileBytes = std::size_t(2) << 30;  // 2 GiB
 // when missing, or when it is a folder).
 std::string read_input_file(const std::string& path, std::size_t max_bytes = kMaxInputFileBytes);
 
-// `origin: what`, as an InputError. Every parser reports through this so messages read alike.
+// `origin: what`, as an InputError. Every parser reports through this so messages read alike;
+// the text goes through one_line, so a hostile file cannot break the message over lines.
 [[noreturn]] void fail_input(const std::string& origin, const std::string& what);
+
+// The longest error message sigcl prints for bad input; longer ones are cut with "...".
+constexpr std::size_t kMaxMessageChars = 2000;
+
+// `text` with control characters escaped (\n → "\x0a") and cut at `max_chars` bytes.
+std::string one_line(std::string_view text, std::size_t max_chars = kMaxMessageChars);
 
 // `"text"` with control characters escaped and long text cut, for quoting user data in a
 // one-line message.

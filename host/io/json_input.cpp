@@ -31,9 +31,13 @@ nlohmann::json parse_json(std::string_view text, const std::string& origin) {
                            std::to_string(kMaxJsonBytes));
   // The callback sees every value with its depth; refusing deep documents keeps every later
   // recursive walk (dump, destruction) bounded.
+  // `depth` counts the containers around the event: an object or array opened at depth 64 is
+  // the 65th level.
   const nlohmann::json::parser_callback_t limit_depth =
-      [](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
-        if (depth > kMaxJsonDepth) throw TooDeep{};
+      [](int depth, nlohmann::json::parse_event_t event, nlohmann::json&) {
+        const bool opens = event == nlohmann::json::parse_event_t::object_start ||
+                           event == nlohmann::json::parse_event_t::array_start;
+        if (opens && depth >= kMaxJsonDepth) throw TooDeep{};
         return true;
       };
   try {

@@ -37,12 +37,15 @@ motion::PoseTrack parse_smplx_poses(std::string bytes, const std::string& origin
     fail_input(origin + ": " + rate_key, "expected a frame rate in (0, " + std::to_string(int(kMaxClipFps)) +
                                              "], got " + number_text(rate));
   motion::PoseTrack track;
-  track.poses = rows(npz.get("poses"), motion::kPoseWidth, "55 SMPL-X joints x 3 axis-angle");
+  const NpyArray poses = npz.get("poses");
+  // The length is checked on the shape, before the values are converted (8 bytes each).
+  const double frames = poses.shape.empty() ? 0 : static_cast<double>(poses.shape[0]);
+  if (frames / rate > kMaxClipSeconds)
+    fail_input(origin + ": poses", number_text(frames) + " frames at " + number_text(rate) +
+                                       " FPS is longer than the limit of " + std::to_string(int(kMaxClipSeconds)) + " s");
+  track.poses = rows(poses, motion::kPoseWidth, "55 SMPL-X joints x 3 axis-angle");
   track.n_frames = static_cast<int>(track.poses.size() / motion::kPoseWidth);
   if (track.n_frames < 1) fail_input(origin + ": poses", "expected at least one frame, got 0");
-  if (track.n_frames / rate > kMaxClipSeconds)
-    fail_input(origin + ": poses", std::to_string(track.n_frames) + " frames at " + number_text(rate) +
-                                       " FPS is longer than the limit of " + std::to_string(int(kMaxClipSeconds)) + " s");
   if (npz.has("trans")) {
     track.trans = rows(npz.get("trans"), 3, "root translation xyz");
     if (track.trans.size() / 3 != static_cast<std::size_t>(track.n_frames))

@@ -148,6 +148,7 @@ PreparedRequest prepare_request(const model_io::Model& model,
     if (!f.global_embedding.empty())
       ut.global_embedding = io::load_global_embedding(f.global_embedding, cfg.d_global);
     ut.id = f.utterance_id.value_or(static_cast<std::uint32_t>(u));
+    ut.name = f.audio;
 
     std::vector<io::Tag> tags;
     if (!f.tags.empty() && !f.tagged_transcript.empty())
@@ -189,18 +190,16 @@ PreparedRequest prepare_request(const model_io::Model& model,
 
 std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Result& result,
                                        const motion::RestSkeleton& skeleton, const RunInfo& info) {
-  std::vector<std::string> written;
+  // Every file of every utterance is staged first and renamed into place together: a failure
+  // half-way (a full disk) leaves no output of this request behind.
+  io::AtomicFileSet files;
   for (std::size_t u = 0; u < prepared.utterances.size(); ++u) {
     const auto& pu = prepared.utterances[u];
     const auto& out = result.utterances[u];
     const int L = prepared.request.utterances[u].frames;
     const motion::PoseTrack track = io::features_to_pose_track(out.motion, L);
-    io::write_beat2_npz(pu.files.out, track);
-    written.push_back(pu.files.out);
-    if (!pu.files.bvh.empty()) {
-      io::write_bvh(pu.files.bvh, skeleton, track, motion::kFps);
-      written.push_back(pu.files.bvh);
-    }
+    files.add(pu.files.out, io::beat2_npz(track).to_bytes());
+    if (!pu.files.bvh.empty()) files.add(pu.files.bvh, io::format_bvh(skeleton, track, motion::kFps));
 
     nlohmann::json gestures = nlohmann::json::array();
     for (std::size_t i = 0; i < pu.injected.size(); ++i) {
@@ -243,6 +242,8 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
         {"blend", info.options.blend},
         {"windows", result.plan.window_count[u]},
         {"batch_windows", result.windows_count},
+        {"device_batches", result.device_batches},
+        {"device_memory_bytes", result.device_peak_bytes},
         {"timings_seconds",
          {{"prepare", t.prepare_seconds},
           {"condition", t.condition_seconds},
@@ -251,11 +252,12 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
           {"total", t.total()}}},
         {"outputs", {{"npz", pu.files.out}, {"bvh", pu.files.bvh}}},
         {"gestures", gestures}};
-    const std::string json_path = summary_path(pu.files.out);
-    io::write_file_atomic(json_path, summary.dump(2) + "\n");
-    written.push_back(json_path);
+    // Paths and words come from the user as bytes: invalid UTF-8 is replaced, not fatal.
+    files.add(summary_path(pu.files.out),
+              summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   }
-  return written;
+  files.commit();
+  return files.paths();
 }
 
 }  // namespace sigcl::pipeline

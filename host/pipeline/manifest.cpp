@@ -13,7 +13,11 @@ namespace {
 const char* const kKeys[] = {"audio", "words", "tags", "tagged_transcript", "global_embedding",
                              "name", "utterance", "bvh"};
 
-std::string resolve(const std::string& base, const std::string& p) {
+// A path field, relative to the manifest's folder. A NUL would silently cut the name the OS sees.
+std::string path_field(const io::JsonField& f, const char* key, const std::string& base) {
+  const io::JsonField v = f.at(key);
+  const std::string p = v.as_string();
+  if (p.empty() || p.find('\0') != std::string::npos) v.fail("a non-empty path without NUL characters");
   const std::filesystem::path path(p);
   return path.is_absolute() ? p : (std::filesystem::path(base) / path).string();
 }
@@ -30,7 +34,7 @@ std::vector<UtteranceFiles> parse_manifest(const std::string& text, const std::s
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     if (out.size() >= kMaxManifestLines)
-      throw InputError(origin + ": more than " + std::to_string(kMaxManifestLines) + " utterances");
+      io::fail_input(origin, "more than " + std::to_string(kMaxManifestLines) + " utterances");
     const std::string where = origin + ": line " + std::to_string(line_no);
     const nlohmann::json doc = io::parse_json(line, where);
     const io::JsonField f(doc, where);
@@ -38,21 +42,20 @@ std::vector<UtteranceFiles> parse_manifest(const std::string& text, const std::s
     for (const auto& [key, value] : doc.items()) {
       bool known = false;
       for (const char* k : kKeys) known |= key == k;
-      if (!known) throw InputError(where + ": unknown field '" + key + "'");
+      if (!known) io::fail_input(where, "unknown field " + io::quoted(key));
     }
     UtteranceFiles u;
     u.where = where;
-    u.audio = resolve(base_dir, f.at("audio").as_string());
-    u.words = resolve(base_dir, f.at("words").as_string());
-    if (f.has("tags")) u.tags = resolve(base_dir, f.at("tags").as_string());
-    if (f.has("tagged_transcript"))
-      u.tagged_transcript = resolve(base_dir, f.at("tagged_transcript").as_string());
-    if (f.has("global_embedding"))
-      u.global_embedding = resolve(base_dir, f.at("global_embedding").as_string());
+    u.audio = path_field(f, "audio", base_dir);
+    u.words = path_field(f, "words", base_dir);
+    if (f.has("tags")) u.tags = path_field(f, "tags", base_dir);
+    if (f.has("tagged_transcript")) u.tagged_transcript = path_field(f, "tagged_transcript", base_dir);
+    if (f.has("global_embedding")) u.global_embedding = path_field(f, "global_embedding", base_dir);
     const std::string name = f.has("name") ? f.at("name").as_string()
                                            : std::filesystem::path(u.audio).stem().string();
-    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
-      throw InputError(where + ": name '" + name + "' must be a plain file name");
+    if (name.empty() || name.find_first_of(std::string("/\0", 2)) != std::string::npos || name == "." ||
+        name == "..")
+      io::fail_input(where, "name " + io::quoted(name) + " must be a plain file name");
     u.out = (std::filesystem::path(out_dir) / (name + ".npz")).string();
     if (f.has("bvh")) {
       if (!doc["bvh"].is_boolean()) f.at("bvh").fail("true or false");
@@ -65,7 +68,7 @@ std::vector<UtteranceFiles> parse_manifest(const std::string& text, const std::s
     }
     out.push_back(std::move(u));
   }
-  if (out.empty()) throw InputError(origin + ": the manifest lists no utterances");
+  if (out.empty()) io::fail_input(origin, "the manifest lists no utterances");
   return out;
 }
 

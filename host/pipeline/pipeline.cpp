@@ -6,6 +6,8 @@
 
 #include "host/common/error.h"
 #include "host/motion/skeleton.h"
+#include "host/pipeline/device_memory.h"
+#include "host/runtime/cl_check.h"
 
 namespace sigcl::pipeline {
 namespace {
@@ -87,8 +89,8 @@ struct WindowInputs {
   std::vector<std::int32_t> pairs;     // [P, 2]
 };
 
-WindowInputs window_inputs(const Request& r, const sampler::WindowPlan& plan,
-                           const model_io::Config& cfg) {
+WindowInputs window_inputs(const Request& r, const std::vector<int>& sel,
+                           const sampler::WindowPlan& plan, const model_io::Config& cfg) {
   const int B = plan.batch(), W = plan.window, S = cfg.samples_per_frame;
   WindowInputs in;
   in.audio.assign(std::size_t(B) * W * S, 0.0f);
@@ -96,7 +98,7 @@ WindowInputs window_inputs(const Request& r, const sampler::WindowPlan& plan,
   in.global.assign(std::size_t(B) * cfg.d_global, 0.0f);
   for (int b = 0; b < B; ++b) {
     const auto& slot = plan.slots[b];
-    const auto& ut = r.utterances[slot.utterance];
+    const auto& ut = r.utterances[sel[slot.utterance]];
     const std::size_t first = std::size_t(slot.start) * S;
     const std::size_t audio_end = std::min(ut.audio.size(), std::size_t(ut.frames) * S);
     for (std::size_t i = 0; i < std::size_t(W) * S && first + i < audio_end; ++i)
@@ -112,44 +114,124 @@ WindowInputs window_inputs(const Request& r, const sampler::WindowPlan& plan,
   return in;
 }
 
+// The weights' stored size is a lower bound of their device copies: a model that cannot fit is
+// refused before anything is uploaded.
+const model_io::Model& weights_fit(cl::Context& ctx, const model_io::Model& model) {
+  const DeviceBudget budget = device_budget(ctx.device());
+  const std::uint64_t bytes = model.parameter_count() * sizeof(float);
+  if (bytes >= budget.total_bytes)
+    throw cl::DeviceMemoryError(model.path + ": the model's weights need at least " + bytes_text(bytes) +
+                                " on the device, more than the " + bytes_text(budget.total_bytes) +
+                                " available (" + budget.source + ")");
+  return model;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(cl::Context& ctx, const model_io::Model& model)
+    : Pipeline(ctx, model, ctx.memory().current) {}
+
+Pipeline::Pipeline(cl::Context& ctx, const model_io::Model& model, std::size_t memory_before)
     : mean_(tensor_values(model, "motion_mean")),
       std_(tensor_values(model, "motion_std")),
-      denoiser_(ctx, model) {}
+      denoiser_(ctx, weights_fit(ctx, model)),
+      weights_bytes_(ctx.memory().current - memory_before) {}
 
 Result Pipeline::run(const Request& r, const std::function<void(int, int)>& progress) const {
   const auto& cfg = config();
-  cl::Context& ctx = denoiser_.context();
   validate(r, cfg);
+  const int n = static_cast<int>(r.utterances.size());
+  std::vector<UtteranceLoad> loads;
+  std::vector<int> lengths;
+  std::vector<std::uint32_t> ids;
+  std::uint64_t clip_frames = 0;
+  bool tagged = false;
+  for (const auto& g : r.gestures) clip_frames += static_cast<std::uint64_t>(g.frames);
+  for (int u = 0; u < n; ++u) {
+    const auto& ut = r.utterances[u];
+    UtteranceLoad load;
+    load.windows = sampler::windows_for(ut.frames, cfg.window, cfg.overlap);
+    load.tag_windows = ut.tags.size() * static_cast<std::uint64_t>(load.windows);
+    load.name = "utterance " + std::to_string(u) + (ut.name.empty() ? "" : " (" + ut.name + ")");
+    loads.push_back(load);
+    lengths.push_back(ut.frames);
+    ids.push_back(ut.id);
+    tagged |= !ut.tags.empty();
+  }
+  const std::uint64_t shared_jmi =
+      tagged && r.mode != JmiMode::none
+          ? jmi_shared_bytes(clip_frames, static_cast<int>(r.gestures.size()) + 1)
+          : 0;
+  const BatchPlan memory = plan_device_batches(cfg, r.steps, loads, shared_jmi, weights_bytes_,
+                                               device_budget(denoiser_.context().device()));
+  if (memory.batches.size() == 1) {
+    Result result = run_batch(r, memory.batches[0], progress);
+    result.device_peak_bytes = memory.peak_bytes;
+    return result;
+  }
+
+  // Several device batches of whole utterances; the noise is keyed by utterance id and window,
+  // so the motion is what one batch would give.
+  Result result;
+  result.steps = r.steps;
+  result.utterances.resize(r.utterances.size());
+  result.plan = sampler::plan_windows(lengths, ids, cfg.window, cfg.overlap);
+  result.windows_count = result.plan.batch();
+  result.device_batches = static_cast<int>(memory.batches.size());
+  result.device_peak_bytes = memory.peak_bytes;
+  const int total = r.steps * result.device_batches;
+  for (int b = 0; b < result.device_batches; ++b) {
+    std::function<void(int, int)> step;
+    if (progress) step = [&progress, b, total, k = r.steps](int done, int) { progress(b * k + done, total); };
+    Result part = run_batch(r, memory.batches[b], step);
+    for (std::size_t i = 0; i < memory.batches[b].size(); ++i)
+      result.utterances[memory.batches[b][i]] = std::move(part.utterances[i]);
+    result.windows.insert(result.windows.end(), part.windows.begin(), part.windows.end());
+    result.timings.prepare_seconds += part.timings.prepare_seconds;
+    result.timings.condition_seconds += part.timings.condition_seconds;
+    result.timings.sample_seconds += part.timings.sample_seconds;
+    result.timings.readback_seconds += part.timings.readback_seconds;
+  }
+  return result;
+}
+
+Result Pipeline::run_batch(const Request& r, const std::vector<int>& sel,
+                           const std::function<void(int, int)>& progress) const {
+  const auto& cfg = config();
+  cl::Context& ctx = denoiser_.context();
   const int C = cfg.feature_dim, W = cfg.window;
+  const int n = static_cast<int>(sel.size());
   Result result;
   result.steps = r.steps;
 
   auto t0 = clock_type::now();
   std::vector<int> lengths;
   std::vector<std::uint32_t> ids;
-  for (const auto& u : r.utterances) {
-    lengths.push_back(u.frames);
-    ids.push_back(u.id);
+  for (int u : sel) {
+    lengths.push_back(r.utterances[u].frames);
+    ids.push_back(r.utterances[u].id);
   }
   const sampler::WindowPlan plan = sampler::plan_windows(lengths, ids, W, cfg.overlap);
   const int B = plan.batch();
   result.windows_count = B;
-  const WindowInputs in = window_inputs(r, plan, cfg);
+  const WindowInputs in = window_inputs(r, sel, plan, cfg);
 
-  // JMI: place every tag, then describe the crops per window for the device blend.
+  // JMI: place every tag, then describe the crops per window for the device blend. Positions
+  // in this batch index `lengths`; the result names utterances by their request index.
   std::vector<jmi::TagRequest> tag_requests;
-  for (std::size_t u = 0; u < r.utterances.size(); ++u)
-    for (std::size_t i = 0; i < r.utterances[u].tags.size(); ++i) {
-      const auto& t = r.utterances[u].tags[i];
-      tag_requests.push_back({static_cast<int>(u), t.gesture, r.gestures[t.gesture].frames,
-                              t.start, t.end, r.lambda, r.blend, static_cast<int>(i)});
+  for (int u = 0; u < n; ++u)
+    for (std::size_t i = 0; i < r.utterances[sel[u]].tags.size(); ++i) {
+      const auto& t = r.utterances[sel[u]].tags[i];
+      tag_requests.push_back({u, t.gesture, r.gestures[t.gesture].frames, t.start, t.end,
+                              r.lambda, r.blend, static_cast<int>(i)});
     }
   const auto placements = jmi::place_tags(tag_requests, lengths, cfg.fps);
-  result.utterances.resize(r.utterances.size());
-  for (const auto& p : placements) result.utterances[p.tag.utterance].placements.push_back(p);
+  result.utterances.resize(sel.size());
+  for (const auto& p : placements) {
+    jmi::Placement named = p;
+    named.tag.utterance = sel[p.tag.utterance];
+    result.utterances[p.tag.utterance].placements.push_back(named);
+  }
 
   std::unique_ptr<ops::JmiDevicePlan> jmi_plan;
   if (r.mode != JmiMode::none && !placements.empty()) {
@@ -211,13 +293,13 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
   t0 = clock_type::now();
   result.windows = ctx.download<float>(x, std::size_t(B) * W * C);
   const auto& windows = result.windows;
-  for (std::size_t u = 0; u < r.utterances.size(); ++u) {
+  for (int u = 0; u < n; ++u) {
     auto& out = result.utterances[u];
     const int L = lengths[u];
     out.normalized.resize(std::size_t(L) * C);
     out.motion.resize(std::size_t(L) * C);
     for (int g = 0; g < L; ++g) {
-      const auto [slot, local] = sampler::unfold_source(plan, static_cast<int>(u), g);
+      const auto [slot, local] = sampler::unfold_source(plan, u, g);
       const float* src = windows.data() + (std::size_t(slot) * W + local) * C;
       for (int c = 0; c < C; ++c) {
         out.normalized[std::size_t(g) * C + c] = src[c];

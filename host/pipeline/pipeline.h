@@ -1,7 +1,9 @@
 #pragma once
 // The C++ API of sigcl: a pipeline built from a model and a device that turns a batch of
 // requests (conditions, gesture tags and clips, steps, η, seed, JMI mode) into motions. All
-// windows of all utterances of a request run as one device batch (Double-Take).
+// windows of all utterances of a request run as one device batch (Double-Take) when they fit
+// the device's memory; otherwise as several batches of whole utterances, with the same result
+// (host/pipeline/device_memory.h), and an utterance too big alone is refused before any work.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -36,6 +38,7 @@ struct Utterance {
   std::vector<float> global_embedding;    // [d_global], or empty for zeros
   std::uint32_t id = 0;                   // the noise key's utterance word
   std::vector<GestureTag> tags;
+  std::string name;                       // for messages (e.g. its audio file); optional
 };
 
 struct Request {
@@ -70,7 +73,9 @@ struct Result {
   std::vector<UtteranceResult> utterances;
   sampler::WindowPlan plan;    // which window of which utterance each batch entry is
   std::vector<float> windows;  // [B, W, C] the final sample of every window, normalised
-  int windows_count = 0;       // B, the device batch
+  int windows_count = 0;       // B, every window of the request
+  int device_batches = 1;      // batches of whole utterances the windows ran in (memory)
+  std::uint64_t device_peak_bytes = 0;  // planned device memory of the largest batch, weights included
   int steps = 0;
   Timings timings;
 };
@@ -81,6 +86,9 @@ class Pipeline {
 
   // Throws InputError for requests that do not fit the model (naming the field).
   // `progress(done, total)` reports DDIM iterations as the device completes them.
+  // `progress(done, total)` counts the iterations of every device batch together. The device
+  // memory plan (device_memory.h) is made before any device work: cl::DeviceMemoryError when the
+  // weights or one utterance alone cannot fit.
   Result run(const Request& request,
              const std::function<void(int, int)>& progress = {}) const;
 
@@ -88,10 +96,17 @@ class Pipeline {
   const model_io::Config& config() const { return denoiser_.config(); }
   const std::vector<float>& motion_mean() const { return mean_; }
   const std::vector<float>& motion_std() const { return std_; }
+  // Device bytes the weights took when they were uploaded (measured).
+  std::uint64_t weights_bytes() const { return weights_bytes_; }
 
  private:
+  Pipeline(cl::Context& ctx, const model_io::Model& model, std::size_t memory_before);
+  Result run_batch(const Request& request, const std::vector<int>& utterances,
+                   const std::function<void(int, int)>& progress) const;
+
   std::vector<float> mean_, std_;  // motion_mean / motion_std on the host, for JMI clips and output
   model::Denoiser denoiser_;
+  std::uint64_t weights_bytes_ = 0;
 };
 
 }  // namespace sigcl::pipeline

@@ -22,6 +22,21 @@ struct ClError : RuntimeError {
   }
 };
 
+// The device's OpenCL C compiler refused a program. what() holds the whole build log (for
+// tests and logs); `summary` is one line: the sources, the device and the first error.
+struct KernelBuildError : ClError {
+  KernelBuildError(cl_int code, const std::string& what, std::string summary, std::string log)
+      : ClError(code, what), summary(std::move(summary)), log(std::move(log)) {}
+  std::string summary;
+  std::string log;
+};
+
+// A request that cannot fit the device's memory, found before any device work starts (the
+// planner of host/pipeline/device_memory.h): the message says what it needs and what there is.
+struct DeviceMemoryError : RuntimeError {
+  using RuntimeError::RuntimeError;
+};
+
 [[noreturn]] void throw_cl_error(cl_int code, const char* call, const char* file, int line,
                                  const std::string& detail = {});
 

@@ -1,5 +1,7 @@
 #include "host/runtime/context.h"
 
+#include <algorithm>
+
 #include "host/runtime/kernel_sources.h"
 
 namespace sigcl::cl {
@@ -78,11 +80,29 @@ cl_program Context::program(const std::vector<std::string>& sources, const std::
     std::string log(log_size, '\0');
     clGetProgramBuildInfo(p, device_.id, CL_PROGRAM_BUILD_LOG, log_size, log.data(), nullptr);
     clReleaseProgram(p);
+    while (!log.empty() && log.back() == '\0') log.pop_back();  // the size counts the terminator
     std::string names;
     for (const auto& s : sources) names += (names.empty() ? "" : ", ") + s;
-    throw_cl_error(st, "clBuildProgram", __FILE__, __LINE__,
-                   "building " + names + " with options '" + opts + "' on " + device_.name +
-                       ":\n" + log);
+    // The first line that reads like a diagnostic, for the one-line summary.
+    std::string first;
+    for (std::size_t at = 0; at < log.size();) {
+      const std::size_t end = std::min(log.find('\n', at), log.size());
+      const std::string line = log.substr(at, end - at);
+      if (line.find("error") != std::string::npos) {
+        first = line;
+        break;
+      }
+      if (first.empty() && line.find_first_not_of(" \t\r") != std::string::npos) first = line;
+      at = end + 1;
+    }
+    const std::string what = std::string("clBuildProgram failed with ") + error_name(st) + " (" +
+                             std::to_string(st) + ") at " + __FILE__ + ":" + std::to_string(__LINE__) +
+                             "\nbuilding " + names + " with options '" + opts + "' on " + device_.name +
+                             ":\n" + log;
+    throw KernelBuildError(st, what,
+                           "the OpenCL compiler of " + device_.name + " refused " + names + " (" +
+                               error_name(st) + ")" + (first.empty() ? "" : ": " + first),
+                           log);
   }
   programs_.emplace(key, p);
   return p;

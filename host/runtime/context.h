@@ -126,6 +126,8 @@ class Context {
   void set_profiler(Profiler* p);
   Profiler* profiler() const { return profiler_; }
   const MemoryStats& memory() const { return *mem_stats_; }
+  // Starts a new peak from what is allocated now (to measure one phase of work).
+  void reset_memory_peak() { mem_stats_->peak = mem_stats_->current; }
 
  private:
   DeviceInfo device_;

@@ -1,0 +1,36 @@
+# The harnesses of fuzz/ (README.md there). Every fuzz_<target>.cpp is one target:
+#  - SIGCL_FUZZ: a libFuzzer binary fuzz_<target> each (build them with `--target fuzz_all`);
+#  - SIGCL_BUILD_TESTS: `sigcl_fuzz_replay`, which runs corpus/<target> and regressions/<target>
+#    through the same code, one ctest `fuzz_replay.<target>` per target.
+file(GLOB SIGCL_FUZZ_HARNESSES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
+
+if(SIGCL_FUZZ)
+  add_custom_target(fuzz_all)
+  foreach(src ${SIGCL_FUZZ_HARNESSES})
+    get_filename_component(exe ${src} NAME_WE)
+    add_executable(${exe} ${src} harness.cpp)
+    target_compile_definitions(${exe} PRIVATE SIGCL_LIBFUZZER)
+    target_link_libraries(${exe} PRIVATE sigcl_engine)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_all ${exe})
+  endforeach()
+endif()
+
+if(SIGCL_BUILD_TESTS AND NOT SIGCL_FUZZ)
+  add_executable(sigcl_fuzz_replay ${SIGCL_FUZZ_HARNESSES} harness.cpp replay_main.cpp)
+  target_link_libraries(sigcl_fuzz_replay PRIVATE sigcl_engine)
+  foreach(src ${SIGCL_FUZZ_HARNESSES})
+    get_filename_component(exe ${src} NAME_WE)
+    string(REGEX REPLACE "^fuzz_" "" target ${exe})
+    set(inputs)
+    foreach(dir corpus regressions)
+      if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${target})
+        list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${target})
+      endif()
+    endforeach()
+    if(NOT inputs)
+      message(FATAL_ERROR "fuzz target ${target} has neither fuzz/corpus/${target} nor fuzz/regressions/${target}")
+    endif()
+    add_test(NAME fuzz_replay.${target} COMMAND sigcl_fuzz_replay ${target} ${inputs})
+  endforeach()
+endif()
