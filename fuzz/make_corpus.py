@@ -346,6 +346,22 @@ def sox(wav, ext, *args):
             return f.read()
 
 
+def aiff(rate, samples):
+    """AIFF by hand (sox stamps the time into a comment chunk): COMM with the 80-bit rate, SSND."""
+    exp = rate.bit_length() - 1
+    ext = struct.pack(">HQ", 16383 + exp, rate << (63 - exp))
+    data = np.asarray(samples, ">i2").tobytes()
+    comm = struct.pack(">hIh", 1, len(samples), 16) + ext
+    ssnd = struct.pack(">II", 0, 0) + data
+    body = b"AIFF" + b"COMM" + struct.pack(">I", len(comm)) + comm + b"SSND" + struct.pack(">I", len(ssnd)) + ssnd
+    return b"FORM" + struct.pack(">I", len(body)) + body
+
+
+def au(rate, samples):
+    data = np.asarray(samples, ">i2").tobytes()
+    return b".snd" + struct.pack(">IIIII", 24, len(data), 3, rate, 1) + data
+
+
 def audio_corpus():
     t = np.arange(800)
     tone = (3000 * np.sin(2 * np.pi * 220 * t / 8000)).astype(np.int16)
@@ -354,9 +370,10 @@ def audio_corpus():
     put("audio", "pcm16_stereo_44k", pcm_wav(44100, 2, np.repeat(tone[:400], 2)))
     put("audio", "float_2400", float_wav(2400, 1, np.sin(np.arange(240) * 0.1)))
     put("audio", "flac", sox(mono, "flac"))
-    put("audio", "ogg_vorbis", sox(mono, "ogg"))
-    put("audio", "aiff", sox(mono, "aiff"))
-    put("audio", "au", sox(mono, "au"))
+    put("audio", "aiff", aiff(8000, tone))
+    put("audio", "au", au(8000, tone[:200]))
+    # Ogg is refused by its magic; sox's Ogg would carry a random stream serial number.
+    put("audio", "ogg_page", b"OggS\x00\x02" + bytes(20) + b"\x01\x1e\x01vorbis" + bytes(22))
     put("audio", "nan_float", float_wav(2400, 1, [0.1, np.nan, 0.2, np.inf]))
     put("audio", "truncated_wav", mono[: len(mono) // 2])
     put("audio", "data_size_huge", mono[:40] + struct.pack("<I", 0xFFFFFFF0) + mono[44:])
@@ -493,16 +510,14 @@ def model_corpus():
         p.graph.initializer.append(t)
     put("model", "extra_layer", edited(extra_layer))
 
-    # A tiny file declaring huge tensors: the loader must refuse before allocating them.
+    # A tiny file declaring a huge tensor: d_ff = 2^20 makes linear1 [2^20, d_model] legal, and
+    # its data is absent. The loader must refuse before allocating it.
     def alloc_bomb(p):
-        d_motion = 1 << 20
-        meta(p, "d_motion", str(d_motion))
-        meta(p, "d_model", str(d_motion + cfg.d_audio + cfg.d_text))
-        meta(p, "n_heads", "1")
-        t = tensor(p, "motion_in.weight")
+        meta(p, "d_ff", str(1 << 20))
+        t = tensor(p, "encoder.layers.0.linear1.weight")
         t.ClearField("raw_data")
         del t.dims[:]
-        t.dims.extend([d_motion, 337])
+        t.dims.extend([1 << 20, cfg.d_model])
     put("model", "alloc_bomb", edited(alloc_bomb))
 
     def dims_overflow(p):

@@ -23,9 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kRoot = SIGCL_SOURCE_DIR;
-const std::string kModel = kRoot + "/tests/data/tiny.onnx";
-const std::string kDemo = kRoot + "/demo";
+const std::string kModel = test::source_path("tests/data/tiny.onnx");
+const std::string kDemo = test::source_path("demo");
 
 struct ScopedEnv {
   ScopedEnv(const char* name, const std::string& value) : name(name) {
@@ -172,6 +171,22 @@ TEST_CASE("device memory: the planner groups consecutive utterances and refuses 
   CHECK_THROWS_AS(pipeline::plan_device_batches(c, 20, loads, 0, weights, budget), cl::DeviceMemoryError);
 }
 
+TEST_CASE("device memory: weights over the budget are refused before anything is uploaded", "[device_memory]") {
+  auto& ctx = test::context();
+  ctx.finish();
+  const std::size_t before = ctx.memory().current;
+  ctx.reset_memory_peak();
+  const ScopedEnv limit("SIGCL_DEVICE_MEMORY_LIMIT", "100000");  // the tiny model has ~700 KB
+  try {
+    const pipeline::Pipeline pipe(ctx, tiny());
+    FAIL("the pipeline uploaded weights larger than the budget");
+  } catch (const cl::DeviceMemoryError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("tiny.onnx") && Catch::Contains("weights need at least") &&
+                                          Catch::Contains("SIGCL_DEVICE_MEMORY_LIMIT=100000"));
+  }
+  CHECK(ctx.memory().peak == before);  // not one buffer was made
+}
+
 TEST_CASE("device memory: SIGCL_DEVICE_MEMORY_LIMIT sets the budget; bad values are refused", "[device_memory]") {
   const auto& dev = test::context().device();
   {
@@ -258,7 +273,7 @@ TEST_CASE("device faults: a refused allocation is exit code 3 with one line", "[
 TEST_CASE("device faults: a kernel the compiler refuses is exit code 4, one line, the log in a file", "[device_memory][cli]") {
   const std::string dir = test::temp_dir(), logs = test::temp_dir();
   // SIGCL_KERNEL_DIR serves every kernel from the folder: the real ones, one of them broken.
-  for (const auto& e : fs::directory_iterator(kRoot + "/kernels"))
+  for (const auto& e : fs::directory_iterator(test::source_path("kernels")))
     if (e.path().extension() == ".cl") fs::copy_file(e.path(), dir + "/" + e.path().filename().string());
   std::ofstream(dir + "/selftest.cl", std::ios::app) << "\n__kernel void broken(void) { undeclared_symbol_42 = 1; }\n";
   const auto r = test::run_cli("selftest", "SIGCL_KERNEL_DIR=" + dir + " TMPDIR=" + logs);

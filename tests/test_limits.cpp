@@ -192,6 +192,22 @@ TEST_CASE("limits: clip length and frame rate", "[limits]") {
   check_input_error([&] { parse_smplx_clip(clip(601, 1.0), "slow.npz"); }, {"slow.npz: poses", "601 frames", "limit of 600 s"});
   check_input_error([&] { parse_smplx_clip(clip(4, kMaxClipFps + 1), "fast.npz"); },
                     {"fast.npz: mocap_frame_rate", "(0, 1000]", "1001"});
+  // Values: an axis-angle of 1e300 radians would overflow the rotation's norm to NaN.
+  auto valued = [](double pose, double trans) {
+    NpzWriter w;
+    std::vector<double> p(2 * 165, 0.1), t(2 * 3, 0.0);
+    p[200] = pose;
+    t[4] = trans;
+    w.add("poses", NpyArray::from_float64({2, 165}, p));
+    w.add("trans", NpyArray::from_float64({2, 3}, t));
+    w.add("mocap_frame_rate", NpyArray::from_float64({}, {30.0}));
+    return w.to_bytes(false);
+  };
+  check_input_error([&] { parse_smplx_clip(valued(1e300, 0), "spin.npz"); },
+                    {"spin.npz: poses", "value 1e+300 at frame 1, column 35", "beyond ±10000"});
+  check_input_error([&] { parse_smplx_clip(valued(0.1, -1e39), "far.npz"); },
+                    {"far.npz: trans", "at frame 1, column 1", "beyond ±10000"});
+  CHECK(parse_smplx_clip(valued(kMaxAxisAngle, kMaxTranslation), "edge.npz").n_frames == 2);
 }
 
 TEST_CASE("limits: gesture banks: entries and name lengths", "[limits]") {

@@ -1,7 +1,62 @@
 #!/usr/bin/env bash
-# README command 2: installs what is missing, builds, and runs the whole test suite on the
-# OpenCL device (SIGCL_DEVICE, else the default rule). Tests that need a device fail without one.
+# README command 2, and what CI runs (.ci/run) on a clean clone: installs what is missing, then
+# three stages, each in a build folder of its own:
+#   normal    build (Release) and run the whole test suite on the OpenCL device (SIGCL_DEVICE,
+#             else the default rule); tests that need a device fail without one;
+#   sanitize  the same suite built with ASan + UBSan (build-asan, -fno-sanitize-recover=all),
+#             LeakSanitizer on, suppressions only for PoCL/LLVM/ocl-icd (fuzz/lsan.supp);
+#   fuzz      the libFuzzer harnesses (build-fuzz, clang-14) and fuzz/run.sh: every target on its
+#             committed corpus for SIGCL_FUZZ_SECONDS (default 30) seconds.
+# Every stage runs even when an earlier one failed; the exit code is 1 if any did.
+# SIGCL_TEST_STAGES="normal sanitize" runs some of them.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$root/tools/build.sh"
-ctest --test-dir "$root/build" --output-on-failure -j"$(nproc)"
+jobs="$(nproc)"
+
+normal() {
+  "$root/tools/build.sh"
+  ctest --test-dir "$root/build" --output-on-failure -j"$jobs"
+}
+
+sanitize() {
+  cmake -S "$root" -B "$root/build-asan" -DSIGCL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1" >/dev/null
+  cmake --build "$root/build-asan" -j"$jobs"
+  ASAN_OPTIONS="detect_leaks=1" \
+  LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp:print_suppressions=0" \
+  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs"
+}
+
+fuzz() {
+  CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -DSIGCL_FUZZ=ON \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake --build "$root/build-fuzz" -j"$jobs" --target fuzz_all
+  "$root/fuzz/run.sh" "${SIGCL_FUZZ_SECONDS:-30}"
+}
+
+"$root/tools/install-deps.sh"
+failed=()
+start=$SECONDS
+for stage in ${SIGCL_TEST_STAGES:-normal sanitize fuzz}; do
+  case "$stage" in normal|sanitize|fuzz) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
+  t0=$SECONDS
+  echo "== tools/test.sh: $stage"
+  # A subshell with errexit ends the stage at its first failing command, not the script (an
+  # `if` around it would switch errexit off inside).
+  set +e
+  (set -e; "$stage")
+  rc=$?
+  set -e
+  if [ "$rc" -eq 0 ]; then
+    echo "== tools/test.sh: $stage passed in $((SECONDS - t0)) s"
+  else
+    echo "== tools/test.sh: $stage FAILED after $((SECONDS - t0)) s"
+    failed+=("$stage")
+  fi
+done
+echo "== tools/test.sh: $((SECONDS - start)) s in all"
+if [ ${#failed[@]} -ne 0 ]; then
+  echo "== tools/test.sh: failed: ${failed[*]}" >&2
+  exit 1
+fi

@@ -22,7 +22,8 @@ std::vector<float> parse_global_embedding(std::string_view bytes, const std::str
 }
 
 std::vector<float> load_global_embedding(const std::string& path, std::size_t d_global) {
-  return parse_global_embedding(read_input_file(path), path, d_global);
+  // A header and d_global doubles at most; a stray path to something big is refused unread.
+  return parse_global_embedding(read_input_file(path, kMaxNpyHeaderBytes + 12 + d_global * 8), path, d_global);
 }
 
 }  // namespace sigcl::io

@@ -9,7 +9,7 @@ namespace sigcl::io {
 namespace {
 
 // The rows of a [T, width] array, with errors that say what the field should hold.
-std::vector<double> rows(const NpyArray& a, std::size_t width, const std::string& meaning) {
+std::vector<double> rows(const NpyArray& a, std::size_t width, const std::string& meaning, double max_abs) {
   if (a.shape.size() != 2 || a.shape[1] != width) {
     std::string got = a.shape.size() == 2 ? std::to_string(a.shape[1]) + " columns" : "shape " + a.shape_text();
     if (a.shape.size() == 2 && a.shape[1] == 156) got += " (SMPL-H: 52 joints)";
@@ -17,9 +17,10 @@ std::vector<double> rows(const NpyArray& a, std::size_t width, const std::string
   }
   std::vector<double> v = a.as_float64();
   for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      fail_input(a.origin, "non-finite value " + number_text(v[i]) + " at frame " +
-                               std::to_string(i / width) + ", column " + std::to_string(i % width));
+    if (!std::isfinite(v[i]) || std::fabs(v[i]) > max_abs)
+      fail_input(a.origin, std::string(std::isfinite(v[i]) ? "value" : "non-finite value") + " " + number_text(v[i]) +
+                               " at frame " + std::to_string(i / width) + ", column " + std::to_string(i % width) +
+                               (std::isfinite(v[i]) ? ", beyond ±" + number_text(max_abs) : std::string()));
   return v;
 }
 
@@ -43,11 +44,11 @@ motion::PoseTrack parse_smplx_poses(std::string bytes, const std::string& origin
   if (frames / rate > kMaxClipSeconds)
     fail_input(origin + ": poses", number_text(frames) + " frames at " + number_text(rate) +
                                        " FPS is longer than the limit of " + std::to_string(int(kMaxClipSeconds)) + " s");
-  track.poses = rows(poses, motion::kPoseWidth, "55 SMPL-X joints x 3 axis-angle");
+  track.poses = rows(poses, motion::kPoseWidth, "55 SMPL-X joints x 3 axis-angle", kMaxAxisAngle);
   track.n_frames = static_cast<int>(track.poses.size() / motion::kPoseWidth);
   if (track.n_frames < 1) fail_input(origin + ": poses", "expected at least one frame, got 0");
   if (npz.has("trans")) {
-    track.trans = rows(npz.get("trans"), 3, "root translation xyz");
+    track.trans = rows(npz.get("trans"), 3, "root translation xyz", kMaxTranslation);
     if (track.trans.size() / 3 != static_cast<std::size_t>(track.n_frames))
       fail_input(origin + ": trans", "expected " + std::to_string(track.n_frames) + " frames like poses, got " +
                                          std::to_string(track.trans.size() / 3));

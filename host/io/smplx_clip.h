@@ -11,6 +11,11 @@ namespace sigcl::io {
 
 constexpr double kMaxClipSeconds = 600;   // a gesture is seconds long; 10 minutes is not a gesture
 constexpr double kMaxClipFps = 1000;
+// Values a clip may hold: axis-angle components in radians and root translation in metres.
+// Beyond them a file is not a motion (and 1e300 overflows the rotation's norm to NaN, or the
+// float32 translation to infinity).
+constexpr double kMaxAxisAngle = 1e4;
+constexpr double kMaxTranslation = 1e4;
 
 struct MotionClip {
   int n_frames = 0;           // N_m, at 30 FPS

@@ -13,6 +13,7 @@
 #include "host/io/bvh.h"
 #include "host/io/embedding.h"
 #include "host/io/input_file.h"
+#include "host/io/json_input.h"
 #include "host/io/motion_out.h"
 #include "host/io/tags.h"
 #include "host/io/vocabulary.h"
@@ -70,13 +71,17 @@ class GestureCache {
   std::map<std::string, BankGesture> cache_;
 };
 
+// Both ends: a word ending an hour after the audio is as wrong as one starting there (and its
+// midpoint, where a tag centres a clip, must stay a frame index).
 void check_words_fit_audio(const std::vector<io::Word>& words, double seconds,
                            const std::string& origin) {
   for (std::size_t i = 0; i < words.size(); ++i)
-    if (words[i].start > seconds + kWordPastAudioSeconds)
-      throw InputError(origin + ": word " + std::to_string(i) + " " + io::quoted(words[i].text) +
-                       " starts at " + io::number_text(words[i].start) +
-                       " s, after the audio ends (" + io::number_text(seconds) + " s)");
+    for (const auto& [what, t] : {std::pair<const char*, double>{"starts", words[i].start},
+                                  std::pair<const char*, double>{"ends", words[i].end}})
+      if (t > seconds + kWordPastAudioSeconds)
+        io::fail_input(origin, "word " + std::to_string(i) + " " + io::quoted(words[i].text) + " " + what +
+                                   " at " + io::number_text(t) + " s, after the audio ends (" +
+                                   io::number_text(seconds) + " s)");
 }
 
 }  // namespace
@@ -153,9 +158,10 @@ PreparedRequest prepare_request(const model_io::Model& model,
     std::vector<io::Tag> tags;
     if (!f.tags.empty() && !f.tagged_transcript.empty())
       throw InputError(f.where + ": give tags as JSON or as a tagged transcript, not both");
-    if (!f.tags.empty()) tags = io::parse_tags_json(io::read_input_file(f.tags), f.tags, pu.words.size());
+    if (!f.tags.empty())
+      tags = io::parse_tags_json(io::read_input_file(f.tags, io::kMaxJsonBytes), f.tags, pu.words.size());
     if (!f.tagged_transcript.empty())
-      tags = io::parse_tagged_transcript(io::read_input_file(f.tagged_transcript),
+      tags = io::parse_tagged_transcript(io::read_input_file(f.tagged_transcript, io::kMaxTextBytes),
                                          f.tagged_transcript, pu.words);
     if (!tags.empty() && !bank)
       throw InputError(f.where + ": gesture tags need a gesture bank (--bank DIR)");

@@ -74,7 +74,7 @@ std::vector<UtteranceFiles> parse_manifest(const std::string& text, const std::s
 
 std::vector<UtteranceFiles> load_manifest(const std::string& path, const std::string& out_dir) {
   const std::string base = std::filesystem::path(path).parent_path().string();
-  return parse_manifest(io::read_input_file(path), path, base.empty() ? "." : base, out_dir);
+  return parse_manifest(io::read_input_file(path, io::kMaxJsonBytes), path, base.empty() ? "." : base, out_dir);
 }
 
 }  // namespace sigcl::pipeline

@@ -8,6 +8,7 @@
 #include "host/motion/skeleton.h"
 #include "host/pipeline/device_memory.h"
 #include "host/runtime/cl_check.h"
+#include "model_io/tensor_specs.h"
 
 namespace sigcl::pipeline {
 namespace {
@@ -73,8 +74,12 @@ void validate(const Request& r, const model_io::Config& cfg) {
       require(tag.gesture >= 0 && tag.gesture < static_cast<int>(r.gestures.size()),
               name + " tags gesture " + std::to_string(tag.gesture) + " of " +
                   std::to_string(r.gestures.size()));
-      require(std::isfinite(tag.start) && std::isfinite(tag.end) && tag.start <= tag.end,
-              name + " has a tag with an invalid time interval");
+      // Within the utterance (with a minute's slack): the midpoint becomes a frame index.
+      const double seconds = double(ut.frames) / cfg.fps + 60.0;
+      require(std::isfinite(tag.start) && std::isfinite(tag.end) && tag.start <= tag.end &&
+                  tag.start >= 0 && tag.end <= seconds,
+              name + " has a tag with an invalid time interval (expected 0 <= start <= end <= " +
+                  std::to_string(seconds) + " s)");
     }
   }
 }
@@ -114,15 +119,25 @@ WindowInputs window_inputs(const Request& r, const std::vector<int>& sel,
   return in;
 }
 
-// The weights' stored size is a lower bound of their device copies: a model that cannot fit is
-// refused before anything is uploaded.
+// The weights' stored sizes are lower bounds of their device copies (each tensor one buffer at
+// least): a model that cannot fit is refused before anything is uploaded.
 const model_io::Model& weights_fit(cl::Context& ctx, const model_io::Model& model) {
   const DeviceBudget budget = device_budget(ctx.device());
-  const std::uint64_t bytes = model.parameter_count() * sizeof(float);
-  if (bytes >= budget.total_bytes)
-    throw cl::DeviceMemoryError(model.path + ": the model's weights need at least " + bytes_text(bytes) +
+  std::uint64_t total = 0, largest = 0;
+  std::string largest_name;
+  for (const auto& spec : model_io::expected_tensors(model.config)) {
+    const std::uint64_t bytes = model.tensor(spec.name).bytes();
+    total += bytes;
+    if (bytes > largest) largest = bytes, largest_name = spec.name;
+  }
+  if (total >= budget.total_bytes)
+    throw cl::DeviceMemoryError(model.path + ": the model's weights need at least " + bytes_text(total) +
                                 " on the device, more than the " + bytes_text(budget.total_bytes) +
                                 " available (" + budget.source + ")");
+  if (largest > budget.max_buffer_bytes)
+    throw cl::DeviceMemoryError(model.path + ": tensor '" + largest_name + "' needs one device buffer of " +
+                                bytes_text(largest) + ", more than the " + bytes_text(budget.max_buffer_bytes) +
+                                " the device allows per buffer (CL_DEVICE_MAX_MEM_ALLOC_SIZE)");
   return model;
 }
 
