@@ -22,8 +22,11 @@ sanitize() {
   cmake -S "$root" -B "$root/build-asan" -DSIGCL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1" >/dev/null
   cmake --build "$root/build-asan" -j"$jobs"
+  # use_tls=0: LeakSanitizer's walk of dynamic TLS crashes ("Tracer caught signal 11") on the
+  # slots of kernel libraries PoCL has dlclose'd. Not scanning TLS as roots can only report more
+  # leaks, never hide one.
   ASAN_OPTIONS="detect_leaks=1" \
-  LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp:print_suppressions=0" \
+  LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp:print_suppressions=0:use_tls=0" \
   UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
     ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs"
 }
