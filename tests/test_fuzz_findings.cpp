@@ -28,6 +28,26 @@ TEST_CASE("finding: a RIFF chunk size near 2^32 no longer loops forever", "[fuzz
   check_input_error([&] { io::decode_audio(wav, "loop.wav", 24000); }, {"loop.wav"});
 }
 
+TEST_CASE("finding: WAV metadata chunks never reach libsndfile, and oversized chunks are refused", "[fuzz_findings]") {
+  // fuzz/regressions/audio/wav_list_chunk_past_end_hangs_libsndfile: a 133-byte WAV whose LIST
+  // chunk declares 4 GB kept sf_open busy for minutes (a libsndfile bug).
+  const std::string dir = test::temp_dir();
+  const std::string plain = test::read_bytes(test::write_sound(dir + "/p.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000,
+                                                               1, std::vector<float>(1600, 0.25f)));
+  REQUIRE(plain.substr(12, 4) == "fmt ");
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string info = "LIST" + u32(12) + "INFOISFT" + u32(0);
+  const std::string tail = plain.substr(12);
+  // A LIST chunk before the format and one after the samples: decoded as if absent.
+  const std::string with_list = "RIFF" + u32(4 + info.size() + tail.size() + info.size()) + "WAVE" + info + tail + info;
+  const auto a = io::decode_audio(plain, "p.wav", 16000), b = io::decode_audio(with_list, "l.wav", 16000);
+  CHECK(a.samples == b.samples);
+  const std::string huge = "RIFF" + u32(100) + "WAVE" + "LIST" + u32(0xFF001066u) + std::string(40, '\xff');
+  check_input_error([&] { io::decode_audio(huge, "hang.wav", 16000); },
+                    {"hang.wav", "truncated WAV", "\"LIST\" chunk declares 4278194278 bytes"});
+  check_input_error([&] { io::decode_audio("RIFF" + u32(4) + "WAVE", "bare.wav", 16000); }, {"bare.wav", "without a \"fmt \" chunk"});
+}
+
 TEST_CASE("finding: audio shorter than one output sample no longer crashes libsoxr", "[fuzz_findings]") {
   // fuzz/regressions/audio/aiff_shorter_than_one_output_sample: 20 samples at 128 kHz make no
   // sample at 2400 Hz, and libsoxr dereferenced the empty output buffer.

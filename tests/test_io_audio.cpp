@@ -49,7 +49,7 @@ TEST_CASE("audio: WAV, AIFF and FLAC at any rate are mixed to mono and resampled
                         {"b.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 16000},
                         {"c.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 48000},
                         {"d.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_16, 22050},
-                        {"f.w64", SF_FORMAT_W64 | SF_FORMAT_DOUBLE, 32000},
+                        {"f.wav", SF_FORMAT_WAV | SF_FORMAT_DOUBLE, 32000},
                         {"e.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_24, 24000}};
   for (const Case& c : cases) {
     INFO(c.name);
@@ -99,8 +99,12 @@ TEST_CASE("audio: Ogg, MP3-in-WAV and other compressed formats are refused with 
   const auto adpcm = test::write_sound(dir + "/b.wav", SF_FORMAT_WAV | SF_FORMAT_IMA_ADPCM, 22050, 1,
                                        std::vector<float>(2205, 0.1f));
   check_input_error([&] { load_audio(adpcm, 24000); }, {"b.wav", "compressed samples", "PCM"});
-  const auto au = test::write_sound(dir + "/c.au", SF_FORMAT_AU | SF_FORMAT_PCM_16, 8000, 1, std::vector<float>(800, 0.1f));
-  check_input_error([&] { load_audio(au, 24000); }, {"c.au", "not a readable audio file"});
+  for (const auto& [name, format] : {std::pair<const char*, int>{"c.au", SF_FORMAT_AU | SF_FORMAT_PCM_16},
+                                     {"d.w64", SF_FORMAT_W64 | SF_FORMAT_PCM_16}, {"e.rf64", SF_FORMAT_RF64 | SF_FORMAT_PCM_16},
+                                     {"f.caf", SF_FORMAT_CAF | SF_FORMAT_PCM_16}}) {
+    const auto path = test::write_sound(dir + "/" + name, format, 8000, 1, std::vector<float>(800, 0.1f));
+    check_input_error([&] { load_audio(path, 24000); }, {name, "not a readable audio file"});
+  }
 }
 
 TEST_CASE("audio: NaN or infinite samples are refused with their position", "[io][audio]") {

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "host/common/error.h"
+#include "host/io/audio_container.h"
 #include "host/io/input_file.h"
 
 namespace sigcl::io {
@@ -42,39 +43,6 @@ sf_count_t mem_read(void* dst, sf_count_t n, void* u) {
 }
 sf_count_t mem_write(const void*, sf_count_t, void*) { return 0; }
 
-std::uint32_t le32(std::string_view b, std::size_t at) {
-  const auto* u = reinterpret_cast<const unsigned char*>(b.data() + at);
-  return u[0] | u[1] << 8 | u[2] << 16 | static_cast<std::uint32_t>(u[3]) << 24;
-}
-
-// libsndfile quietly shortens a RIFF/WAVE whose data chunk runs past the end of the file; a
-// file cut off in transfer must be refused instead, so the chunk sizes are checked here.
-void check_wav_complete(std::string_view b, const std::string& origin) {
-  if (b.size() < 12 || b.substr(0, 4) != "RIFF" || b.substr(8, 4) != "WAVE") return;
-  for (std::size_t at = 12; at + 8 <= b.size();) {
-    const std::uint32_t len = le32(b, at + 4);
-    if (b.substr(at, 4) == "data") {
-      if (len != 0xFFFFFFFFu && at + 8 + len > b.size())  // 0xFFFFFFFF: a stream of unknown length
-        fail_input(origin, "truncated WAV: the data chunk declares " + std::to_string(len) + " bytes, the file holds " +
-                               std::to_string(b.size() - at - 8));
-      return;
-    }
-    at += 8 + std::size_t(len) + (len & 1);  // in size_t: 8 + 0xFFFFFFF8 must not wrap to 0
-  }
-}
-
-// The containers sigcl hands to libsndfile, told by their first bytes. libsndfile also reads
-// MP3, Ogg Vorbis/Opus and a score of rare formats through decoders sigcl cannot vouch for on
-// hostile files (an Ogg header leaks in libvorbis; see docs/decisions.md): those are refused.
-const char* container(std::string_view b) {
-  auto at = [&](std::size_t pos, std::string_view magic) { return b.size() >= pos + magic.size() && b.substr(pos, magic.size()) == magic; };
-  if ((at(0, "RIFF") || at(0, "RIFX") || at(0, "RF64")) && at(8, "WAVE")) return "WAV";
-  if (at(0, std::string_view("riff\x2e\x91\xcf\x11\xa5\xd6\x28\xdb\x04\xc1\x00\x00", 16))) return "Wave64";
-  if (at(0, "FORM") && (at(8, "AIFF") || at(8, "AIFC"))) return "AIFF";
-  if (at(0, "fLaC")) return "FLAC";
-  return nullptr;
-}
-
 // Sample encodings with simple decoders: PCM, float and the two G.711 laws (FLAC reports PCM).
 bool plain_samples(int format) {
   switch (format & SF_FORMAT_SUBMASK) {
@@ -86,10 +54,6 @@ bool plain_samples(int format) {
       return false;
   }
 }
-
-constexpr const char* kReadable =
-    "sigcl reads WAV, Wave64, AIFF (PCM, float, u-law or A-law samples) and FLAC; convert other formats "
-    "first, e.g. ffmpeg -i in.ogg out.flac";
 
 }  // namespace
 
@@ -111,10 +75,9 @@ std::vector<float> resample_audio(const std::vector<float>& in, int from_rate, i
 Audio decode_audio(std::string_view bytes, const std::string& origin, int target_rate) {
   if (target_rate < 1) throw std::invalid_argument("decode_audio: target rate must be positive");
   if (bytes.empty()) fail_input(origin, "empty file, expected audio (WAV, AIFF or FLAC)");
-  const char* kind = container(bytes);
-  if (!kind) fail_input(origin, std::string("not a readable audio file: ") + kReadable);
-  check_wav_complete(bytes, origin);
-  Memory mem{bytes.data(), static_cast<sf_count_t>(bytes.size()), 0};
+  const AudioContainer file = audio_container(bytes, origin);
+  const char* kind = file.kind;
+  Memory mem{file.bytes.data(), static_cast<sf_count_t>(file.bytes.size()), 0};
   SF_VIRTUAL_IO vio{mem_length, mem_seek, mem_read, mem_write, mem_tell};
   SF_INFO info{};
   std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> sf(sf_open_virtual(&vio, SFM_READ, &info, &mem), &sf_close);
@@ -126,7 +89,8 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
                              std::snprintf(hex, sizeof hex, "%04x", info.format & SF_FORMAT_SUBMASK);
                              return std::string(hex);
                            }() +
-                           "); " + kReadable);
+                           "); sigcl reads PCM, float, u-law or A-law samples: convert it, e.g. ffmpeg -i in.wav "
+                           "-c:a pcm_s16le out.wav");
   if (info.channels < 1 || info.channels > kMaxAudioChannels)
     fail_input(origin, std::to_string(info.channels) + " channels, expected 1.." + std::to_string(kMaxAudioChannels));
   if (info.samplerate < 1 || info.samplerate > kMaxAudioRate)

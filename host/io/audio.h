@@ -1,8 +1,9 @@
 #pragma once
-// Speech audio: WAV (RIFF, RIFX, RF64), Wave64, AIFF with PCM, float, u-law or A-law samples,
-// and FLAC, at any rate and channel count, decoded by libsndfile, mixed to mono and resampled
-// with libsoxr (high quality) to the model's rate. Other formats libsndfile knows (Ogg, MP3,
-// ADPCM, ...) are refused: their decoders are not trusted with hostile files.
+// Speech audio: WAV, AIFF (PCM, float, u-law or A-law samples) and FLAC, at any rate and channel
+// count, decoded by libsndfile, mixed to mono and resampled with libsoxr (high quality) to the
+// model's rate. Other formats libsndfile knows (Ogg, MP3, ADPCM, Wave64, ...) are refused, and a
+// WAV or AIFF reaches libsndfile with its format and sample chunks only (audio_container.h):
+// the decoders and metadata parsers left out are not trusted with hostile files.
 #include <cstdint>
 #include <string>
 #include <string_view>

@@ -1,0 +1,22 @@
+#pragma once
+// What of an audio file reaches libsndfile. sigcl reads RIFF/WAVE, AIFF/AIFC and FLAC, told by
+// their magic bytes; a WAV or AIFF is rebuilt from its format and sample chunks alone, each
+// checked to lie inside the file. Metadata chunks (LIST/INFO, bext, cue, ID3, markers, ...)
+// never reach libsndfile: its parsers for them hang on hostile sizes (fuzz/README.md), and
+// speech needs none of them. Everything else libsndfile knows (Ogg, MP3, Wave64, RF64, CAF, the
+// rare formats) is refused.
+#include <string>
+#include <string_view>
+
+namespace sigcl::io {
+
+struct AudioContainer {
+  const char* kind = "";  // "WAV", "AIFF" or "FLAC"
+  std::string bytes;      // what libsndfile decodes: the rebuilt WAV/AIFF, the FLAC as it was
+};
+
+// InputError naming `origin` for another format, a chunk running past the end of the file
+// ("truncated"), or a WAV/AIFF without its format or sample chunk.
+AudioContainer audio_container(std::string_view bytes, const std::string& origin);
+
+}  // namespace sigcl::io
