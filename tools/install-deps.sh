@@ -13,6 +13,7 @@ packages=(
   python3-torch python3-onnx python3-numpy python3-venv python3-matplotlib
   espeak-ng
   libopenblas0-pthread
+  clang-14 libclang-rt-14-dev sox
 )
 
 missing=()
