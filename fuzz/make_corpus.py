@@ -362,6 +362,32 @@ def au(rate, samples):
     return b".snd" + struct.pack(">IIIII", 24, len(data), 3, rate, 1) + data
 
 
+def ogg_crc(page):
+    """The Ogg page checksum: CRC-32, polynomial 0x04c11db7, not reflected, initial value 0."""
+    crc = 0
+    for b in page:
+        crc ^= b << 24
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x04C11DB7 if crc & 0x80000000 else crc << 1) & 0xFFFFFFFF
+    return crc
+
+
+def fixed_serial(ogg, serial=0x5163C1):
+    """sox's Ogg with a fixed stream serial number (it draws a random one), page checksums redone."""
+    out, at = bytearray(), 0
+    while at < len(ogg):
+        assert ogg[at:at + 4] == b"OggS", "not an Ogg page"
+        segments = ogg[at + 26]
+        size = 27 + segments + sum(ogg[at + 27:at + 27 + segments])
+        page = bytearray(ogg[at:at + size])
+        page[14:18] = struct.pack("<I", serial)
+        page[22:26] = bytes(4)
+        page[22:26] = struct.pack("<I", ogg_crc(page))
+        out += page
+        at += size
+    return bytes(out)
+
+
 def audio_corpus():
     t = np.arange(800)
     tone = (3000 * np.sin(2 * np.pi * 220 * t / 8000)).astype(np.int16)
@@ -372,7 +398,9 @@ def audio_corpus():
     put("audio", "flac", sox(mono, "flac"))
     put("audio", "aiff", aiff(8000, tone))
     put("audio", "au", au(8000, tone[:200]))
-    # Ogg is refused by its magic; sox's Ogg would carry a random stream serial number.
+    vorbis = fixed_serial(sox(mono, "ogg"))
+    put("audio", "ogg_vorbis", vorbis)
+    put("audio", "ogg_vorbis_cut", vorbis[: len(vorbis) // 2])
     put("audio", "ogg_page", b"OggS\x00\x02" + bytes(20) + b"\x01\x1e\x01vorbis" + bytes(22))
     put("audio", "nan_float", float_wav(2400, 1, [0.1, np.nan, 0.2, np.inf]))
     put("audio", "truncated_wav", mono[: len(mono) // 2])

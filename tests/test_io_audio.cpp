@@ -38,7 +38,7 @@ double tone_power(const std::vector<float>& x, int rate, double hz) {
 
 }  // namespace
 
-TEST_CASE("audio: WAV, AIFF and FLAC at any rate are mixed to mono and resampled", "[io][audio]") {
+TEST_CASE("audio: WAV, AIFF, FLAC and Ogg at any rate are mixed to mono and resampled", "[io][audio]") {
   const std::string dir = test::temp_dir();
   struct Case {
     const char* name;
@@ -50,7 +50,8 @@ TEST_CASE("audio: WAV, AIFF and FLAC at any rate are mixed to mono and resampled
                         {"c.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 48000},
                         {"d.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_16, 22050},
                         {"f.wav", SF_FORMAT_WAV | SF_FORMAT_DOUBLE, 32000},
-                        {"e.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_24, 24000}};
+                        {"e.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_24, 24000},
+                        {"g.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 22050}};
   for (const Case& c : cases) {
     INFO(c.name);
     const std::string path = test::write_sound(dir + "/" + c.name, c.format, c.rate, 2, stereo_sine(c.rate, 1.0, 440));
@@ -92,10 +93,15 @@ TEST_CASE("audio: empty, truncated, unknown and missing files are refused naming
   check_input_error([&] { decode_audio(flac.substr(0, flac.size() / 2), "cut.flac", 24000); }, {"cut.flac"});
 }
 
-TEST_CASE("audio: Ogg, MP3-in-WAV and other compressed formats are refused with what is read", "[io][audio]") {
+TEST_CASE("audio: ADPCM, MP3 and other formats are refused with what is read; a broken Ogg too", "[io][audio]") {
   const std::string dir = test::temp_dir();
-  const auto ogg = test::write_sound(dir + "/a.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 22050, 1, std::vector<float>(2205, 0.1f));
-  check_input_error([&] { load_audio(ogg, 24000); }, {"a.ogg", "not a readable audio file", "WAV", "FLAC", "convert"});
+  check_input_error([] { decode_audio(std::string("ID3\x04") + std::string(200, '\0'), "a.mp3", 24000); },
+                    {"a.mp3", "not a readable audio file", "WAV", "FLAC", "Ogg", "convert"});
+  const std::string ogg = test::read_bytes(
+      test::write_sound(dir + "/a.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 22050, 1, std::vector<float>(22050, 0.1f)));
+  check_input_error([&] { decode_audio(ogg.substr(0, 200), "cut.ogg", 24000); }, {"cut.ogg", "Vorbis"});
+  const auto opus = test::write_sound(dir + "/a.opus", SF_FORMAT_OGG | SF_FORMAT_OPUS, 48000, 1, std::vector<float>(4800, 0.1f));
+  check_input_error([&] { load_audio(opus, 24000); }, {"a.opus", "not a Vorbis stream", "convert"});
   const auto adpcm = test::write_sound(dir + "/b.wav", SF_FORMAT_WAV | SF_FORMAT_IMA_ADPCM, 22050, 1,
                                        std::vector<float>(2205, 0.1f));
   check_input_error([&] { load_audio(adpcm, 24000); }, {"b.wav", "compressed samples", "PCM"});
@@ -115,6 +121,19 @@ TEST_CASE("audio: NaN or infinite samples are refused with their position", "[io
     test::write_sound(dir + "/bad.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 8000, 2, x);
     check_input_error([&] { load_audio(dir + "/bad.wav", 24000); }, {"bad.wav", "sample 700", "channel 1", "finite"});
   }
+}
+
+TEST_CASE("audio: float samples far beyond full scale are refused (the resampler overflowed them)", "[io][audio]") {
+  // Found by the fuzzer (fuzz/regressions/audio/float_sample_near_max_overflows_resampler): a
+  // float WAV holding 1.7e38 resampled to infinity.
+  const std::string dir = test::temp_dir();
+  std::vector<float> x(400, 0.1f);
+  x[123] = 1.7e38f;
+  test::write_sound(dir + "/loud.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 128, 1, x);
+  check_input_error([&] { load_audio(dir + "/loud.wav", 24000); }, {"loud.wav", "sample 123", "limit", "full scale"});
+  x[123] = 2.5f;  // a little over full scale is audio that clipped, and is read
+  test::write_sound(dir + "/hot.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, 128, 1, x);
+  CHECK(load_audio(dir + "/hot.wav", 24000).samples.size() == 75000);
 }
 
 TEST_CASE("audio: longer than the limit is refused before decoding", "[io][audio]") {

@@ -12,6 +12,7 @@
 
 #include "host/common/error.h"
 #include "host/io/audio_container.h"
+#include "host/io/audio_source.h"
 #include "host/io/input_file.h"
 
 namespace sigcl::io {
@@ -43,8 +44,9 @@ sf_count_t mem_read(void* dst, sf_count_t n, void* u) {
 }
 sf_count_t mem_write(const void*, sf_count_t, void*) { return 0; }
 
-// Sample encodings with simple decoders: PCM, float and the two G.711 laws (FLAC reports PCM).
-bool plain_samples(int format) {
+// Sample encodings libsndfile decodes for sigcl: PCM, float and the two G.711 laws (FLAC reports
+// PCM). ADPCM, GSM, MPEG and the rest stay refused.
+bool accepted_samples(int format) {
   switch (format & SF_FORMAT_SUBMASK) {
     case SF_FORMAT_PCM_S8: case SF_FORMAT_PCM_16: case SF_FORMAT_PCM_24: case SF_FORMAT_PCM_32:
     case SF_FORMAT_PCM_U8: case SF_FORMAT_FLOAT: case SF_FORMAT_DOUBLE: case SF_FORMAT_ULAW:
@@ -54,6 +56,37 @@ bool plain_samples(int format) {
       return false;
   }
 }
+
+// WAV, AIFF and FLAC through libsndfile, reading from memory.
+class SndfileSource final : public AudioSource {
+ public:
+  SndfileSource(const AudioContainer& file, const std::string& origin)
+      : mem_{file.bytes.data(), static_cast<sf_count_t>(file.bytes.size()), 0},
+        vio_{mem_length, mem_seek, mem_read, mem_write, mem_tell},
+        sf_(sf_open_virtual(&vio_, SFM_READ, &info_, &mem_), &sf_close) {
+    if (!sf_) fail_input(origin, std::string("not a readable audio file (") + file.kind + "): " + sf_strerror(nullptr));
+    if (!accepted_samples(info_.format)) {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "%04x", info_.format & SF_FORMAT_SUBMASK);
+      fail_input(origin, std::string("the ") + file.kind + " file holds compressed samples (format 0x" + hex +
+                             "); sigcl reads PCM, float, u-law or A-law samples: convert it, e.g. ffmpeg -i in.wav "
+                             "-c:a pcm_s16le out.wav");
+    }
+    channels = info_.channels;
+    rate = info_.samplerate;
+    frames = info_.frames;
+  }
+  std::int64_t read(float* interleaved, std::int64_t n) override { return sf_readf_float(sf_.get(), interleaved, n); }
+  std::string error() override {
+    return sf_error(sf_.get()) == SF_ERR_NO_ERROR ? std::string() : sf_strerror(sf_.get());
+  }
+
+ private:
+  Memory mem_;
+  SF_VIRTUAL_IO vio_;
+  SF_INFO info_{};
+  std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> sf_;
+};
 
 }  // namespace
 
@@ -74,73 +107,65 @@ std::vector<float> resample_audio(const std::vector<float>& in, int from_rate, i
 
 Audio decode_audio(std::string_view bytes, const std::string& origin, int target_rate) {
   if (target_rate < 1) throw std::invalid_argument("decode_audio: target rate must be positive");
-  if (bytes.empty()) fail_input(origin, "empty file, expected audio (WAV, AIFF or FLAC)");
+  if (bytes.empty()) fail_input(origin, "empty file, expected audio (WAV, AIFF, FLAC or Ogg Vorbis)");
   const AudioContainer file = audio_container(bytes, origin);
-  const char* kind = file.kind;
-  Memory mem{file.bytes.data(), static_cast<sf_count_t>(file.bytes.size()), 0};
-  SF_VIRTUAL_IO vio{mem_length, mem_seek, mem_read, mem_write, mem_tell};
-  SF_INFO info{};
-  std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> sf(sf_open_virtual(&vio, SFM_READ, &info, &mem), &sf_close);
-  if (!sf) fail_input(origin, std::string("not a readable audio file (") + kind + "): " + sf_strerror(nullptr));
-  if (!plain_samples(info.format))
-    fail_input(origin, std::string("the ") + kind + " file holds compressed samples (format 0x" +
-                           [&] {
-                             char hex[16];
-                             std::snprintf(hex, sizeof hex, "%04x", info.format & SF_FORMAT_SUBMASK);
-                             return std::string(hex);
-                           }() +
-                           "); sigcl reads PCM, float, u-law or A-law samples: convert it, e.g. ffmpeg -i in.wav "
-                           "-c:a pcm_s16le out.wav");
-  if (info.channels < 1 || info.channels > kMaxAudioChannels)
-    fail_input(origin, std::to_string(info.channels) + " channels, expected 1.." + std::to_string(kMaxAudioChannels));
-  if (info.samplerate < 1 || info.samplerate > kMaxAudioRate)
-    fail_input(origin, "sample rate " + std::to_string(info.samplerate) + " Hz is outside 1.." +
-                           std::to_string(kMaxAudioRate));
-  if (info.frames <= 0) fail_input(origin, "holds no audio samples");
-  const double seconds = static_cast<double>(info.frames) / info.samplerate;
+  std::unique_ptr<AudioSource> source = std::string_view(file.kind) == "Ogg"
+                                            ? open_ogg_vorbis(file.bytes, origin)
+                                            : std::unique_ptr<AudioSource>(new SndfileSource(file, origin));
+  const int channels = source->channels, rate = source->rate;
+  const std::int64_t frames = source->frames;
+  if (channels < 1 || channels > kMaxAudioChannels)
+    fail_input(origin, std::to_string(channels) + " channels, expected 1.." + std::to_string(kMaxAudioChannels));
+  if (rate < 1 || rate > kMaxAudioRate)
+    fail_input(origin, "sample rate " + std::to_string(rate) + " Hz is outside 1.." + std::to_string(kMaxAudioRate));
+  if (frames <= 0) fail_input(origin, "holds no audio samples");
+  const double seconds = static_cast<double>(frames) / rate;
   if (seconds > kMaxAudioSeconds)
     fail_input(origin, number_text(seconds) + " s of audio, more than the limit of " +
                            std::to_string(static_cast<int>(kMaxAudioSeconds)) + " s");
-
-  if (info.frames > kMaxDecodedAudioSamples)
-    fail_input(origin, std::to_string(info.frames) + " samples per channel at " + std::to_string(info.samplerate) +
+  if (frames > kMaxDecodedAudioSamples)
+    fail_input(origin, std::to_string(frames) + " samples per channel at " + std::to_string(rate) +
                            " Hz, more than the limit of " + std::to_string(kMaxDecodedAudioSamples) +
                            " (resample it to a lower rate first)");
 
   Audio a;
-  a.source_rate = info.samplerate;
-  a.source_channels = info.channels;
-  a.source_frames = info.frames;
+  a.source_rate = rate;
+  a.source_channels = channels;
+  a.source_frames = frames;
   std::vector<float> mono;
-  mono.reserve(static_cast<std::size_t>(std::min<sf_count_t>(info.frames, 1 << 20)));  // grows with the data
-  std::vector<float> chunk(static_cast<std::size_t>(4096) * info.channels);
-  sf_count_t got = 0;
-  while (got < info.frames) {
-    const sf_count_t want = std::min<sf_count_t>(4096, info.frames - got);
-    const sf_count_t k = sf_readf_float(sf.get(), chunk.data(), want);
+  mono.reserve(static_cast<std::size_t>(std::min<std::int64_t>(frames, 1 << 20)));  // grows with the data
+  std::vector<float> chunk(static_cast<std::size_t>(4096) * channels);
+  std::int64_t got = 0;
+  while (got < frames) {
+    const std::int64_t k = source->read(chunk.data(), std::min<std::int64_t>(4096, frames - got));
     if (k <= 0) break;
-    for (sf_count_t i = 0; i < k; ++i) {
+    for (std::int64_t i = 0; i < k; ++i) {
       double sum = 0;
-      for (int c = 0; c < info.channels; ++c) {
-        const float v = chunk[static_cast<std::size_t>(i) * info.channels + c];
+      for (int c = 0; c < channels; ++c) {
+        const float v = chunk[static_cast<std::size_t>(i) * channels + c];
         if (!std::isfinite(v))
           fail_input(origin, "sample " + std::to_string(got + i) + " (channel " + std::to_string(c) + ") is " +
                                  number_text(v) + ", expected a finite value");
+        if (std::fabs(v) > kMaxSampleMagnitude)
+          fail_input(origin, "sample " + std::to_string(got + i) + " (channel " + std::to_string(c) + ") is " +
+                                 number_text(v) + ", outside the limit of +-" + number_text(kMaxSampleMagnitude) +
+                                 " (full scale is +-1)");
         sum += v;
       }
-      mono.push_back(static_cast<float>(sum / info.channels));
+      mono.push_back(static_cast<float>(sum / channels));
     }
     got += k;
   }
-  if (sf_error(sf.get()) != SF_ERR_NO_ERROR && got < info.frames)
-    fail_input(origin, std::string("decoding failed: ") + sf_strerror(sf.get()));
-  if (got < info.frames)
-    fail_input(origin, "truncated: the header declares " + std::to_string(info.frames) + " frames, " +
+  if (got < frames) {
+    const std::string why = source->error();
+    if (!why.empty()) fail_input(origin, "decoding failed: " + why);
+    fail_input(origin, "truncated: the header declares " + std::to_string(frames) + " frames, " +
                            std::to_string(got) + " could be read");
+  }
   a.sample_rate = target_rate;
-  a.samples = resample_audio(mono, info.samplerate, target_rate);
+  a.samples = resample_audio(mono, rate, target_rate);
   if (a.samples.empty())
-    fail_input(origin, std::to_string(info.frames) + " samples at " + std::to_string(info.samplerate) +
+    fail_input(origin, std::to_string(frames) + " samples at " + std::to_string(rate) +
                            " Hz are shorter than one sample at the model's " + std::to_string(target_rate) + " Hz");
   return a;
 }

@@ -1,9 +1,10 @@
 #pragma once
-// Speech audio: WAV, AIFF (PCM, float, u-law or A-law samples) and FLAC, at any rate and channel
-// count, decoded by libsndfile, mixed to mono and resampled with libsoxr (high quality) to the
-// model's rate. Other formats libsndfile knows (Ogg, MP3, ADPCM, Wave64, ...) are refused, and a
-// WAV or AIFF reaches libsndfile with its format and sample chunks only (audio_container.h):
-// the decoders and metadata parsers left out are not trusted with hostile files.
+// Speech audio: WAV, AIFF (PCM, float, u-law or A-law samples), FLAC and Ogg Vorbis, at any
+// rate and channel count, decoded by libsndfile (Ogg by libvorbisfile, audio_source.h), mixed to
+// mono and resampled with libsoxr (high quality) to the model's rate. Other formats libsndfile
+// knows (MP3, Opus, ADPCM, Wave64, ...) are refused, and a WAV or AIFF reaches libsndfile with its
+// format and sample chunks only (audio_container.h): the decoders and metadata parsers left out
+// are not trusted with hostile files.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -18,6 +19,10 @@ constexpr int kMaxAudioRate = 768000;
 // hour at 74 kHz. The header's frame count is not trusted for the allocation: a FLAC header may
 // claim 2^36 samples in a file of a few bytes; memory grows only as samples actually decode.
 constexpr std::int64_t kMaxDecodedAudioSamples = std::int64_t(1) << 28;
+
+// Float samples are full scale at ±1; beyond ±1000 (60 dB over) a file is broken, and values near
+// the float maximum overflow the resampler's filter to infinity.
+constexpr float kMaxSampleMagnitude = 1000.0f;
 
 struct Audio {
   std::vector<float> samples;  // mono, at sample_rate

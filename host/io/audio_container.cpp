@@ -9,8 +9,8 @@ namespace sigcl::io {
 namespace {
 
 constexpr const char* kReadable =
-    "sigcl reads WAV, AIFF and FLAC (PCM, float, u-law or A-law samples); convert other formats first, "
-    "e.g. ffmpeg -i in.ogg out.flac";
+    "sigcl reads WAV, AIFF (PCM, float, u-law or A-law samples), FLAC and Ogg Vorbis; convert other formats "
+    "first, e.g. ffmpeg -i in.mp3 out.flac";
 
 std::uint32_t read32(std::string_view b, std::size_t at, bool big_endian) {
   const auto* u = reinterpret_cast<const unsigned char*>(b.data() + at);
@@ -85,6 +85,7 @@ AudioContainer audio_container(std::string_view b, const std::string& origin) {
   if (at(0, "FORM") && (at(8, "AIFF") || at(8, "AIFC")))
     return {"AIFF", rebuild(b, true, "AIFF", b.substr(8, 4), {"FVER", "COMM", "SSND"}, "COMM", "SSND", origin)};
   if (at(0, "fLaC")) return {"FLAC", std::string(b)};
+  if (at(0, "OggS")) return {"Ogg", std::string(b)};
   fail_input(origin, std::string("not a readable audio file: ") + kReadable);
 }
 

@@ -1,0 +1,109 @@
+// Ogg Vorbis is decoded with libvorbisfile rather than libsndfile: libsndfile's Ogg reader leaks
+// libvorbis's codec setup (5.7 KB, from vorbis_info_init) on every file whose headers do not
+// parse, which the fuzzer found; libvorbisfile clears its state on every failed open.
+#include <vorbis/vorbisfile.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "host/io/audio.h"
+#include "host/io/audio_source.h"
+#include "host/io/input_file.h"
+
+namespace sigcl::io {
+namespace {
+
+struct Memory {
+  const char* data;
+  std::size_t size;
+  std::size_t pos;
+};
+
+std::size_t mem_read(void* dst, std::size_t size, std::size_t count, void* u) {
+  auto* m = static_cast<Memory*>(u);
+  if (size == 0) return 0;
+  const std::size_t items = std::min(count, (m->size - m->pos) / size);
+  std::memcpy(dst, m->data + m->pos, items * size);
+  m->pos += items * size;
+  return items;
+}
+int mem_seek(void* u, ogg_int64_t off, int whence) {
+  auto* m = static_cast<Memory*>(u);
+  const ogg_int64_t base = whence == SEEK_SET ? 0 : whence == SEEK_CUR ? ogg_int64_t(m->pos) : ogg_int64_t(m->size);
+  if (off > ogg_int64_t(m->size) || base + off < 0 || base + off > ogg_int64_t(m->size)) return -1;
+  m->pos = static_cast<std::size_t>(base + off);
+  return 0;
+}
+long mem_tell(void* u) { return static_cast<long>(static_cast<Memory*>(u)->pos); }
+
+const char* vorbis_error(long code) {
+  switch (code) {
+    case OV_EREAD: return "read error";
+    case OV_ENOTVORBIS: return "not a Vorbis stream (sigcl reads Ogg Vorbis; Ogg Opus or FLAC-in-Ogg: convert it)";
+    case OV_EVERSION: return "unsupported Vorbis version";
+    case OV_EBADHEADER: return "broken Vorbis header";
+    case OV_EBADLINK: return "broken link in the stream";
+    case OV_EFAULT: return "internal decoder fault";
+    case OV_EINVAL: return "invalid stream";
+    default: return "unreadable stream";
+  }
+}
+
+class OggVorbisSource final : public AudioSource {
+ public:
+  OggVorbisSource(std::string_view bytes, const std::string& origin) : mem_{bytes.data(), bytes.size(), 0} {
+    const ov_callbacks io{mem_read, mem_seek, nullptr, mem_tell};
+    const int opened = ov_open_callbacks(&mem_, &vf_, nullptr, 0, io);  // clears vf_ itself on failure
+    if (opened < 0) fail_input(origin, std::string("not a readable audio file (Ogg): ") + vorbis_error(opened));
+    open_ = true;
+    if (ov_streams(&vf_) != 1)
+      fail_input(origin, "a chain of " + std::to_string(ov_streams(&vf_)) + " Ogg streams, expected one");
+    const vorbis_info* vi = ov_info(&vf_, -1);
+    if (!vi) fail_input(origin, "not a readable audio file (Ogg): no stream information");
+    if (vi->rate < 1 || vi->rate > kMaxAudioRate)
+      fail_input(origin, "sample rate " + std::to_string(vi->rate) + " Hz is outside 1.." + std::to_string(kMaxAudioRate));
+    channels = vi->channels;
+    rate = static_cast<int>(vi->rate);
+    const ogg_int64_t total = ov_pcm_total(&vf_, -1);
+    frames = total < 0 ? 0 : total;
+  }
+  ~OggVorbisSource() override {
+    if (open_) ov_clear(&vf_);
+  }
+  OggVorbisSource(const OggVorbisSource&) = delete;
+  OggVorbisSource& operator=(const OggVorbisSource&) = delete;
+
+  std::int64_t read(float* interleaved, std::int64_t n) override {
+    std::int64_t done = 0;
+    while (done < n) {
+      float** planes = nullptr;
+      int link = 0;
+      const long k = ov_read_float(&vf_, &planes, static_cast<int>(std::min<std::int64_t>(n - done, 4096)), &link);
+      if (k == OV_HOLE) continue;  // a gap in the data: the decoder resynchronises on the next page
+      if (k < 0) {
+        error_ = vorbis_error(k);
+        break;
+      }
+      if (k == 0) break;
+      for (long i = 0; i < k; ++i)
+        for (int c = 0; c < channels; ++c) interleaved[(done + i) * channels + c] = planes[c][i];
+      done += k;
+    }
+    return done;
+  }
+  std::string error() override { return error_; }
+
+ private:
+  Memory mem_;
+  OggVorbis_File vf_{};
+  bool open_ = false;
+  std::string error_;
+};
+
+}  // namespace
+
+std::unique_ptr<AudioSource> open_ogg_vorbis(std::string_view bytes, const std::string& origin) {
+  return std::make_unique<OggVorbisSource>(bytes, origin);
+}
+
+}  // namespace sigcl::io
