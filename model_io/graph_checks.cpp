@@ -62,6 +62,7 @@ std::vector<long> ints_attr(const onnx::NodeProto& n, const std::string& name, c
 ConvNode parse_conv(const onnx::NodeProto& n, std::size_t index, const std::string& path) {
   const std::string node = "audio Conv #" + std::to_string(index) + " ('" + n.name() + "')";
   if (n.input_size() != 3) refuse(path, node + " has " + std::to_string(n.input_size()) + " inputs, expected x, weight, bias");
+  if (n.output_size() != 1) refuse(path, node + " has " + std::to_string(n.output_size()) + " outputs, expected 1");
   for (const auto& a : n.attribute())
     if (a.name() == "auto_pad" && a.s() != "NOTSET") refuse(path, node + " uses auto_pad " + a.s() + ", expected explicit pads");
   const auto kernel = ints_attr(n, "kernel_shape", path, node);
@@ -85,9 +86,12 @@ ConvNode parse_conv(const onnx::NodeProto& n, std::size_t index, const std::stri
 }
 
 // x·sigmoid(x) as torch exports SiLU: Sigmoid(out) and Mul(out, that) (either order).
-bool feeds_silu(const onnx::GraphProto& g, const std::string& out) {
+bool feeds_silu(const onnx::GraphProto& g, const std::string& out, const std::string& path) {
   for (const auto& s : g.node()) {
     if (s.op_type() != "Sigmoid" || s.input_size() != 1 || s.input(0) != out) continue;
+    if (s.output_size() != 1)
+      refuse(path, "Sigmoid node ('" + s.name() + "') after '" + out + "' has " + std::to_string(s.output_size()) +
+                       " outputs, expected 1");
     for (const auto& m : g.node())
       if (m.op_type() == "Mul" && m.input_size() == 2 &&
           ((m.input(0) == out && m.input(1) == s.output(0)) || (m.input(1) == out && m.input(0) == s.output(0))))
@@ -129,7 +133,7 @@ std::vector<ConvNode> audio_conv_nodes(const onnx::GraphProto& g, const std::str
   for (const auto& n : g.node()) {
     if (n.op_type() != "Conv") continue;
     convs.push_back(parse_conv(n, convs.size(), path));
-    convs.back().silu_after = feeds_silu(g, n.output(0));
+    convs.back().silu_after = feeds_silu(g, n.output(0), path);
   }
   return convs;
 }

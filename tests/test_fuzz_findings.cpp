@@ -154,3 +154,24 @@ TEST_CASE("finding: a word or tag far past the audio is refused before its midpo
   const pipeline::Pipeline pipe(test::context(), model);
   check_input_error([&] { pipe.run(r); }, {"utterance 0", "invalid time interval"});
 }
+
+TEST_CASE("finding: a Conv or Sigmoid node without an output is refused, not read past its end", "[fuzz_findings]") {
+  // Fuzzing (fuzz/regressions/model/conv_node_without_output): the audio-conv scan read
+  // output(0) of nodes that declare none (a null protobuf field: UBSan, a crash without it).
+  for (const char* op : {"Conv", "Sigmoid"}) {
+    INFO(op);
+    auto proto = test::read_proto(test::tiny_model_path());
+    bool cut = false;
+    for (auto& n : *proto.mutable_graph()->mutable_node())
+      if (n.op_type() == op) {
+        n.clear_output();
+        cut = true;
+        break;
+      }
+    REQUIRE(cut);
+    const auto path = test::write_proto(proto, test::temp_dir(), "no_output.onnx");
+    const std::string what = test::refusal(path);
+    CHECK_THAT(what, Catch::Contains(std::string(op) == "Conv" ? "audio Conv #0" : "Sigmoid node") &&
+                         Catch::Contains("0 outputs, expected 1"));
+  }
+}
