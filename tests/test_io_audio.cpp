@@ -100,6 +100,14 @@ TEST_CASE("audio: ADPCM, MP3 and other formats are refused with what is read; a 
   const std::string ogg = test::read_bytes(
       test::write_sound(dir + "/a.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 22050, 1, std::vector<float>(22050, 0.1f)));
   check_input_error([&] { decode_audio(ogg.substr(0, 200), "cut.ogg", 24000); }, {"cut.ogg", "Vorbis"});
+  // Two streams chained (libsndfile draws each file's serial number at random): refused after
+  // the file was opened, and the decoder's state is freed (the sanitizer suite checks).
+  std::string second;
+  for (int attempt = 0; attempt < 5 && (second.empty() || second.substr(14, 4) == ogg.substr(14, 4)); ++attempt)
+    second = test::read_bytes(
+        test::write_sound(dir + "/b.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, 16000, 2, std::vector<float>(3200, 0.2f)));
+  REQUIRE(second.substr(14, 4) != ogg.substr(14, 4));
+  check_input_error([&] { decode_audio(ogg + second, "chain.ogg", 24000); }, {"chain.ogg", "a chain of 2 Ogg streams"});
   const auto opus = test::write_sound(dir + "/a.opus", SF_FORMAT_OGG | SF_FORMAT_OPUS, 48000, 1, std::vector<float>(4800, 0.1f));
   check_input_error([&] { load_audio(opus, 24000); }, {"a.opus", "not a Vorbis stream", "convert"});
   const auto adpcm = test::write_sound(dir + "/b.wav", SF_FORMAT_WAV | SF_FORMAT_IMA_ADPCM, 22050, 1,

@@ -49,36 +49,43 @@ const char* vorbis_error(long code) {
   }
 }
 
+// Owns an opened OggVorbis_File as a member, so that it is cleared also when the source's
+// constructor throws after opening it.
+struct VorbisFile {
+  OggVorbis_File vf{};
+  bool open = false;
+  VorbisFile() = default;
+  VorbisFile(const VorbisFile&) = delete;
+  VorbisFile& operator=(const VorbisFile&) = delete;
+  ~VorbisFile() {
+    if (open) ov_clear(&vf);
+  }
+};
+
 class OggVorbisSource final : public AudioSource {
  public:
   OggVorbisSource(std::string_view bytes, const std::string& origin) : mem_{bytes.data(), bytes.size(), 0} {
     const ov_callbacks io{mem_read, mem_seek, nullptr, mem_tell};
-    const int opened = ov_open_callbacks(&mem_, &vf_, nullptr, 0, io);  // clears vf_ itself on failure
+    const int opened = ov_open_callbacks(&mem_, &file_.vf, nullptr, 0, io);  // clears it itself on failure
     if (opened < 0) fail_input(origin, std::string("not a readable audio file (Ogg): ") + vorbis_error(opened));
-    open_ = true;
-    if (ov_streams(&vf_) != 1)
-      fail_input(origin, "a chain of " + std::to_string(ov_streams(&vf_)) + " Ogg streams, expected one");
-    const vorbis_info* vi = ov_info(&vf_, -1);
+    file_.open = true;
+    if (ov_streams(&file_.vf) != 1)
+      fail_input(origin, "a chain of " + std::to_string(ov_streams(&file_.vf)) + " Ogg streams, expected one");
+    const vorbis_info* vi = ov_info(&file_.vf, -1);
     if (!vi) fail_input(origin, "not a readable audio file (Ogg): no stream information");
     if (vi->rate < 1 || vi->rate > kMaxAudioRate)
       fail_input(origin, "sample rate " + std::to_string(vi->rate) + " Hz is outside 1.." + std::to_string(kMaxAudioRate));
     channels = vi->channels;
     rate = static_cast<int>(vi->rate);
-    const ogg_int64_t total = ov_pcm_total(&vf_, -1);
+    const ogg_int64_t total = ov_pcm_total(&file_.vf, -1);
     frames = total < 0 ? 0 : total;
   }
-  ~OggVorbisSource() override {
-    if (open_) ov_clear(&vf_);
-  }
-  OggVorbisSource(const OggVorbisSource&) = delete;
-  OggVorbisSource& operator=(const OggVorbisSource&) = delete;
-
   std::int64_t read(float* interleaved, std::int64_t n) override {
     std::int64_t done = 0;
     while (done < n) {
       float** planes = nullptr;
       int link = 0;
-      const long k = ov_read_float(&vf_, &planes, static_cast<int>(std::min<std::int64_t>(n - done, 4096)), &link);
+      const long k = ov_read_float(&file_.vf, &planes, static_cast<int>(std::min<std::int64_t>(n - done, 4096)), &link);
       if (k == OV_HOLE) continue;  // a gap in the data: the decoder resynchronises on the next page
       if (k < 0) {
         error_ = vorbis_error(k);
@@ -95,8 +102,7 @@ class OggVorbisSource final : public AudioSource {
 
  private:
   Memory mem_;
-  OggVorbis_File vf_{};
-  bool open_ = false;
+  VorbisFile file_;
   std::string error_;
 };
 
