@@ -143,13 +143,12 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
       double sum = 0;
       for (int c = 0; c < channels; ++c) {
         const float v = chunk[static_cast<std::size_t>(i) * channels + c];
-        if (!std::isfinite(v))
+        if (!(std::fabs(v) <= kMaxSampleMagnitude))  // NaN fails this too
           fail_input(origin, "sample " + std::to_string(got + i) + " (channel " + std::to_string(c) + ") is " +
-                                 number_text(v) + ", expected a finite value");
-        if (std::fabs(v) > kMaxSampleMagnitude)
-          fail_input(origin, "sample " + std::to_string(got + i) + " (channel " + std::to_string(c) + ") is " +
-                                 number_text(v) + ", outside the limit of +-" + number_text(kMaxSampleMagnitude) +
-                                 " (full scale is +-1)");
+                                 number_text(v) +
+                                 (std::isfinite(v) ? ", outside the limit of +-" + number_text(kMaxSampleMagnitude) +
+                                                         " (full scale is +-1)"
+                                                   : std::string(", expected a finite value")));
         sum += v;
       }
       mono.push_back(static_cast<float>(sum / channels));
