@@ -96,7 +96,7 @@ void add_generate_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("generate", "Speech → SMPL-X gestures, with JMI gesture injection");
   cmd->add_option("--model,-m", o->model, "ONNX model")->required();
-  cmd->add_option("--audio", o->one.audio, "Speech audio (WAV/AIFF/FLAC, any rate and channels)");
+  cmd->add_option("--audio", o->one.audio, "Speech audio (WAV/AIFF/FLAC/Ogg Vorbis, any rate and channels)");
   cmd->add_option("--words", o->one.words, "Word timings: Praat TextGrid or Whisper-style JSON");
   cmd->add_option("--tags", o->one.tags, "Gesture tags JSON ([{\"gesture\", \"word\"|\"time\"}])");
   cmd->add_option("--tagged-transcript", o->one.tagged_transcript,

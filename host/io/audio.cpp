@@ -19,29 +19,13 @@ namespace sigcl::io {
 namespace {
 
 // libsndfile reads the bytes in memory through these callbacks.
-struct Memory {
-  const char* data;
-  sf_count_t size;
-  sf_count_t pos;
-};
-
-sf_count_t mem_length(void* u) { return static_cast<Memory*>(u)->size; }
-sf_count_t mem_tell(void* u) { return static_cast<Memory*>(u)->pos; }
+sf_count_t mem_length(void* u) { return static_cast<MemoryStream*>(u)->size; }
+sf_count_t mem_tell(void* u) { return static_cast<MemoryStream*>(u)->pos; }
 sf_count_t mem_seek(sf_count_t off, int whence, void* u) {
-  auto* m = static_cast<Memory*>(u);
-  const sf_count_t base = whence == SEEK_SET ? 0 : whence == SEEK_CUR ? m->pos : m->size;
-  const sf_count_t to = base + off;
-  if (to < 0 || to > m->size) return -1;
-  return m->pos = to;
+  auto* m = static_cast<MemoryStream*>(u);
+  return m->seek(off, whence) ? m->pos : -1;
 }
-sf_count_t mem_read(void* dst, sf_count_t n, void* u) {
-  auto* m = static_cast<Memory*>(u);
-  const sf_count_t k = std::min(n, m->size - m->pos);
-  if (k <= 0) return 0;
-  std::memcpy(dst, m->data + m->pos, static_cast<std::size_t>(k));
-  m->pos += k;
-  return k;
-}
+sf_count_t mem_read(void* dst, sf_count_t n, void* u) { return static_cast<MemoryStream*>(u)->read(dst, n); }
 sf_count_t mem_write(const void*, sf_count_t, void*) { return 0; }
 
 // Sample encodings libsndfile decodes for sigcl: PCM, float and the two G.711 laws (FLAC reports
@@ -61,7 +45,7 @@ bool accepted_samples(int format) {
 class SndfileSource final : public AudioSource {
  public:
   SndfileSource(const AudioContainer& file, const std::string& origin)
-      : mem_{file.bytes.data(), static_cast<sf_count_t>(file.bytes.size()), 0},
+      : mem_{file.bytes.data(), static_cast<std::int64_t>(file.bytes.size()), 0},
         vio_{mem_length, mem_seek, mem_read, mem_write, mem_tell},
         sf_(sf_open_virtual(&vio_, SFM_READ, &info_, &mem_), &sf_close) {
     if (!sf_) fail_input(origin, std::string("not a readable audio file (") + file.kind + "): " + sf_strerror(nullptr));
@@ -82,13 +66,29 @@ class SndfileSource final : public AudioSource {
   }
 
  private:
-  Memory mem_;
+  MemoryStream mem_;
   SF_VIRTUAL_IO vio_;
   SF_INFO info_{};
   std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> sf_;
 };
 
 }  // namespace
+
+std::int64_t MemoryStream::read(void* dst, std::int64_t n) {
+  const std::int64_t k = std::min(n, size - pos);
+  if (k <= 0) return 0;
+  std::memcpy(dst, data + pos, static_cast<std::size_t>(k));
+  pos += k;
+  return k;
+}
+
+bool MemoryStream::seek(std::int64_t offset, int whence) {
+  const std::int64_t base = whence == SEEK_SET ? 0 : whence == SEEK_CUR ? pos : size;
+  // Compared before adding: a hostile offset near the int64 limits must not overflow.
+  if (offset < -base || offset > size - base) return false;
+  pos = base + offset;
+  return true;
+}
 
 std::vector<float> resample_audio(const std::vector<float>& in, int from_rate, int to_rate) {
   if (from_rate == to_rate || in.empty()) return in;
@@ -112,12 +112,12 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
   std::unique_ptr<AudioSource> source = std::string_view(file.kind) == "Ogg"
                                             ? open_ogg_vorbis(file.bytes, origin)
                                             : std::unique_ptr<AudioSource>(new SndfileSource(file, origin));
-  const int channels = source->channels, rate = source->rate;
+  if (source->channels < 1 || source->channels > kMaxAudioChannels)
+    fail_input(origin, std::to_string(source->channels) + " channels, expected 1.." + std::to_string(kMaxAudioChannels));
+  if (source->rate < 1 || source->rate > kMaxAudioRate)
+    fail_input(origin, "sample rate " + std::to_string(source->rate) + " Hz is outside 1.." + std::to_string(kMaxAudioRate));
+  const int channels = static_cast<int>(source->channels), rate = static_cast<int>(source->rate);
   const std::int64_t frames = source->frames;
-  if (channels < 1 || channels > kMaxAudioChannels)
-    fail_input(origin, std::to_string(channels) + " channels, expected 1.." + std::to_string(kMaxAudioChannels));
-  if (rate < 1 || rate > kMaxAudioRate)
-    fail_input(origin, "sample rate " + std::to_string(rate) + " Hz is outside 1.." + std::to_string(kMaxAudioRate));
   if (frames <= 0) fail_input(origin, "holds no audio samples");
   const double seconds = static_cast<double>(frames) / rate;
   if (seconds > kMaxAudioSeconds)

@@ -8,6 +8,18 @@
 
 namespace sigcl::io {
 
+// A file's bytes in memory, read through a decoder's I/O callbacks (libsndfile's, libvorbisfile's).
+struct MemoryStream {
+  const char* data = nullptr;
+  std::int64_t size = 0;
+  std::int64_t pos = 0;
+
+  // Copies up to n bytes to dst; the number copied.
+  std::int64_t read(void* dst, std::int64_t n);
+  // Moves to `offset` from SEEK_SET, SEEK_CUR or SEEK_END; false (pos unchanged) outside [0, size].
+  bool seek(std::int64_t offset, int whence);
+};
+
 class AudioSource {
  public:
   virtual ~AudioSource() = default;
@@ -17,9 +29,10 @@ class AudioSource {
   // Why reading stopped before `frames`, or empty when the data just ended (truncated).
   virtual std::string error() = 0;
 
-  int channels = 0;
-  int rate = 0;
-  std::int64_t frames = 0;  // per channel, as the file declares it
+  // As the file declares them; decode_audio checks them against the limits.
+  std::int64_t channels = 0;
+  std::int64_t rate = 0;
+  std::int64_t frames = 0;  // per channel
 };
 
 // Ogg Vorbis through libvorbisfile, from memory. InputError naming `origin` for a stream that is

@@ -4,37 +4,21 @@
 #include <vorbis/vorbisfile.h>
 
 #include <algorithm>
-#include <cstring>
 
-#include "host/io/audio.h"
 #include "host/io/audio_source.h"
 #include "host/io/input_file.h"
 
 namespace sigcl::io {
 namespace {
 
-struct Memory {
-  const char* data;
-  std::size_t size;
-  std::size_t pos;
-};
-
 std::size_t mem_read(void* dst, std::size_t size, std::size_t count, void* u) {
-  auto* m = static_cast<Memory*>(u);
   if (size == 0) return 0;
-  const std::size_t items = std::min(count, (m->size - m->pos) / size);
-  std::memcpy(dst, m->data + m->pos, items * size);
-  m->pos += items * size;
-  return items;
+  auto* m = static_cast<MemoryStream*>(u);
+  const auto items = static_cast<std::size_t>(std::min<std::int64_t>(count, (m->size - m->pos) / size));
+  return static_cast<std::size_t>(m->read(dst, static_cast<std::int64_t>(items * size))) / size;
 }
-int mem_seek(void* u, ogg_int64_t off, int whence) {
-  auto* m = static_cast<Memory*>(u);
-  const ogg_int64_t base = whence == SEEK_SET ? 0 : whence == SEEK_CUR ? ogg_int64_t(m->pos) : ogg_int64_t(m->size);
-  if (off > ogg_int64_t(m->size) || base + off < 0 || base + off > ogg_int64_t(m->size)) return -1;
-  m->pos = static_cast<std::size_t>(base + off);
-  return 0;
-}
-long mem_tell(void* u) { return static_cast<long>(static_cast<Memory*>(u)->pos); }
+int mem_seek(void* u, ogg_int64_t off, int whence) { return static_cast<MemoryStream*>(u)->seek(off, whence) ? 0 : -1; }
+long mem_tell(void* u) { return static_cast<long>(static_cast<MemoryStream*>(u)->pos); }
 
 const char* vorbis_error(long code) {
   switch (code) {
@@ -64,7 +48,7 @@ struct VorbisFile {
 
 class OggVorbisSource final : public AudioSource {
  public:
-  OggVorbisSource(std::string_view bytes, const std::string& origin) : mem_{bytes.data(), bytes.size(), 0} {
+  OggVorbisSource(std::string_view bytes, const std::string& origin) : mem_{bytes.data(), static_cast<std::int64_t>(bytes.size()), 0} {
     const ov_callbacks io{mem_read, mem_seek, nullptr, mem_tell};
     const int opened = ov_open_callbacks(&mem_, &file_.vf, nullptr, 0, io);  // clears it itself on failure
     if (opened < 0) fail_input(origin, std::string("not a readable audio file (Ogg): ") + vorbis_error(opened));
@@ -73,10 +57,8 @@ class OggVorbisSource final : public AudioSource {
       fail_input(origin, "a chain of " + std::to_string(ov_streams(&file_.vf)) + " Ogg streams, expected one");
     const vorbis_info* vi = ov_info(&file_.vf, -1);
     if (!vi) fail_input(origin, "not a readable audio file (Ogg): no stream information");
-    if (vi->rate < 1 || vi->rate > kMaxAudioRate)
-      fail_input(origin, "sample rate " + std::to_string(vi->rate) + " Hz is outside 1.." + std::to_string(kMaxAudioRate));
     channels = vi->channels;
-    rate = static_cast<int>(vi->rate);
+    rate = vi->rate;
     const ogg_int64_t total = ov_pcm_total(&file_.vf, -1);
     frames = total < 0 ? 0 : total;
   }
@@ -101,7 +83,7 @@ class OggVorbisSource final : public AudioSource {
   std::string error() override { return error_; }
 
  private:
-  Memory mem_;
+  MemoryStream mem_;
   VorbisFile file_;
   std::string error_;
 };
