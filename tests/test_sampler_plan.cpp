@@ -34,6 +34,13 @@ TEST_CASE("ddimK respacing keeps the paper's timesteps", "[sampler]") {
   CHECK(k37[6] == 166);
   CHECK(k37.back() == 999);
   CHECK(std::is_sorted(k37.begin(), k37.end()));
+  // guided-diffusion rounds a running sum cur_idx += frac, not i·frac; the two differ for
+  // K = 43 (frac = 999/42): i = 21 gives 499 (21·frac = 499.5 exactly rounds to 500) and i = 35
+  // gives 833. Values from tools/diffusion_schedule.py.
+  const auto k43 = sampler::respaced_timesteps(1000, 43);
+  REQUIRE(k43.size() == 43);
+  CHECK(k43[21] == 499);
+  CHECK(k43[35] == 833);
   CHECK_THROWS_AS(sampler::respaced_timesteps(1000, 0), InputError);
   CHECK_THROWS_AS(sampler::respaced_timesteps(1000, 1001), InputError);
 }
@@ -133,4 +140,25 @@ TEST_CASE("JMI: word-midpoint timing, clipping to the utterance, s* order", "[jm
   CHECK(placements[3].end == 30);
   CHECK_FALSE(placements[3].empty());
   CHECK_THROWS_AS(jmi::place_tags({{2, 0, 5, 0, 0}}, lengths, 30), InputError);
+}
+
+TEST_CASE("fractional respacing follows guided-diffusion's accumulated rule for every K",
+          "[sampler]") {
+  for (const int T : {1000, 97}) {
+    for (int K = 2; K < T; ++K) {
+      bool integer_stride = false;
+      for (int s = 1; s < T; ++s) integer_stride |= (T + s - 1) / s == K;
+      if (integer_stride) continue;
+      const auto got = sampler::respaced_timesteps(T, K);
+      REQUIRE(int(got.size()) == K);
+      // space_timesteps: taken.append(round(cur_idx)); cur_idx += frac_stride
+      const double frac = double(T - 1) / double(K - 1);
+      double cur_idx = 0.0;
+      for (int i = 0; i < K; ++i, cur_idx += frac) {
+        INFO("T = " << T << ", K = " << K << ", i = " << i);
+        CHECK(got[i] == int(std::nearbyint(cur_idx)));
+      }
+      CHECK(got.back() == T - 1);
+    }
+  }
 }

@@ -24,7 +24,11 @@ def respaced_timesteps(T: int, K: int) -> np.ndarray:
     if K == T:
         return np.arange(T, dtype=np.int64)
     frac = (T - 1) / (K - 1) if K > 1 else 1.0
-    return np.array([round(i * frac) for i in range(K)], dtype=np.int64)
+    taken, cur_idx = [], 0.0
+    for _ in range(K):  # as guided-diffusion's space_timesteps: round each running sum
+        taken.append(round(cur_idx))
+        cur_idx += frac
+    return np.array(taken, dtype=np.int64)
 
 
 def ddim_step(x_t, x0_hat, ab_t: float, ab_prev: float, eta: float, z):

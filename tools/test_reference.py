@@ -74,6 +74,16 @@ class ScheduleTest(unittest.TestCase):
         self.assertEqual(len(frac), 600)
         self.assertEqual((frac[0], frac[-1]), (0, 999))
         self.assertEqual(frac[3], round(3 * 999 / 599))
+        # guided-diffusion rounds a running sum of the stride, not i·frac: they differ at K = 43
+        k43 = sched.respaced_timesteps(T, 43)
+        self.assertEqual((k43[21], k43[35]), (499, 833))  # round(i·999/42) gives 500 and 832
+        for K in range(2, T):
+            if any(len(range(0, T, s)) == K for s in range(1, T)):
+                continue
+            got, cur, stride = sched.respaced_timesteps(T, K), 0.0, (T - 1) / (K - 1)
+            for i in range(K):
+                self.assertEqual(got[i], round(cur), f"K = {K}, i = {i}")
+                cur += stride
 
     def test_ddim_recovers_the_forward_process(self):
         rng = np.random.default_rng(0)

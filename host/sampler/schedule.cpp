@@ -48,8 +48,12 @@ std::vector<int> respaced_timesteps(int T, int K) {
       return out;
     }
   }
+  // guided-diffusion's space_timesteps: it accumulates cur_idx += frac and rounds each running
+  // sum; that sum drifts from i·frac by float error, which flips some ties (K = 43: τ_21 = 499).
   const double frac = K > 1 ? double(T - 1) / double(K - 1) : 1.0;
-  for (int i = 0; i < K; ++i) out.push_back(static_cast<int>(round_half_even(i * frac)));
+  double cur_idx = 0.0;
+  for (int i = 0; i < K; ++i, cur_idx += frac)
+    out.push_back(static_cast<int>(round_half_even(cur_idx)));
   return out;
 }
 

@@ -12,7 +12,8 @@ namespace sigcl::sampler {
 std::vector<double> cosine_alpha_bar(int T);
 
 // The K kept timesteps τ_0 < … < τ_{K−1} of `ddimK` respacing (integer stride when one gives
-// exactly K steps, else guided-diffusion's fractional rule). Throws InputError unless 1 ≤ K ≤ T.
+// exactly K steps, else guided-diffusion's fractional rule, rounding a running sum of the
+// fractional stride as it does). Throws InputError unless 1 ≤ K ≤ T.
 std::vector<int> respaced_timesteps(int T, int K);
 
 // One DDIM iteration: the timestep the network receives, the schedule values and the
