@@ -36,9 +36,10 @@ std::string mib(std::uint64_t bytes) {
 }
 
 void print_text(const std::vector<cl::DeviceInfo>& devices) {
-  const std::string chosen = cl::select_device(devices, "").name;
+  // By index: two identical devices share a name, and only one of them is the default.
+  const int chosen = cl::select_device(devices, "").index;
   for (const auto& d : devices) {
-    std::cout << "[" << d.index << "] " << d.name << (d.name == chosen ? "  (default)" : "")
+    std::cout << "[" << d.index << "] " << d.name << (d.index == chosen ? "  (default)" : "")
               << "\n"
               << "    platform      " << d.platform_name << " (" << d.platform_version << ")\n"
               << "    type          " << d.type_name() << ", " << d.compute_units
