@@ -64,6 +64,7 @@ void run(Options& o) {
   Progress progress(o.quiet);
   const model_io::Model model = model_io::load_model(o.model);
   const auto prepared = pipeline::prepare_request(model, files, o.gen);
+  for (const auto& w : prepared.warnings) std::fprintf(stderr, "sigcl: warning: %s\n", w.c_str());
   const motion::RestSkeleton skeleton = o.smplx_model.empty()
                                             ? motion::neutral_rest_skeleton()
                                             : motion::load_smplx_model_skeleton(o.smplx_model);

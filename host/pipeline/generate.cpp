@@ -29,6 +29,7 @@ struct BankGesture {
   int index = -1;  // into Request::gestures
   bool manual = false;
   std::vector<std::string> active_joints;
+  bool empty_mask = false;  // no joint moves enough: JMI (but not all-joints) injects nothing
 };
 
 std::vector<std::string> joint_list(const std::vector<std::uint8_t>& mask) {
@@ -38,14 +39,16 @@ std::vector<std::string> joint_list(const std::vector<std::uint8_t>& mask) {
   return names;
 }
 
-// Loads a bank gesture once per request, with its manual or computed active-joint mask.
+// Loads a bank gesture once per request, with its manual or computed active-joint mask. Keyed
+// by the bank entry (ids are unique), not by its file: two entries may share one clip file
+// under different names or masks.
 class GestureCache {
  public:
   GestureCache(const io::GestureBank* bank, const GenerateOptions& o, Request& r)
       : bank_(bank), options_(o), request_(r) {}
 
   const BankGesture& get(const io::Gesture& g) {
-    auto it = cache_.find(g.path);
+    auto it = cache_.find(g.id);
     if (it != cache_.end()) return it->second;
     const io::MotionClip clip = bank_->load_clip(g);
     const jmi::ActiveMask mask = g.mask ? jmi::manual_mask(*g.mask, clip.rot6d, clip.n_frames)
@@ -60,8 +63,9 @@ class GestureCache {
     entry.index = static_cast<int>(request_.gestures.size());
     entry.manual = g.mask.has_value();
     entry.active_joints = joint_list(out.mask);
+    entry.empty_mask = mask.count() == 0;
     request_.gestures.push_back(std::move(out));
-    return cache_.emplace(g.path, entry).first->second;
+    return cache_.emplace(g.id, entry).first->second;
   }
 
  private:
@@ -82,6 +86,15 @@ void check_words_fit_audio(const std::vector<io::Word>& words, double seconds,
         io::fail_input(origin, "word " + std::to_string(i) + " " + io::quoted(words[i].text) + " " + what +
                                    " at " + io::number_text(t) + " s, after the audio ends (" +
                                    io::number_text(seconds) + " s)");
+}
+
+std::string empty_mask_warning(const io::Gesture& g, const std::string& tag_where,
+                               const jmi::ActiveMaskParams& p) {
+  return tag_where + ": gesture " + io::quoted(g.id) + " (" + g.file +
+         ") has an empty active-joint mask (no joint's variance reaches rho " +
+         io::number_text(p.rho) + " of the largest and v_min " + io::number_text(p.v_min) +
+         "), so JMI injects nothing; give it a manual \"mask\" of joint names in bank.json, " +
+         "or lower --rho / --vmin";
 }
 
 }  // namespace
@@ -174,6 +187,9 @@ PreparedRequest prepare_request(const model_io::Model& model,
       inj.tag_where = tag.where;
       inj.manual_mask = entry.manual;
       inj.active_joints = entry.active_joints;
+      inj.empty_mask = entry.empty_mask && o.mode != JmiMode::all_joints;
+      if (inj.empty_mask)
+        prepared.warnings.push_back(empty_mask_warning(g, tag.where, o.mask));
       if (tag.word) {
         inj.word_index = tag.word;
         inj.word = pu.words[*tag.word].text;
@@ -224,9 +240,10 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
         if (pl.tag.id != static_cast<int>(i)) continue;
         g["frames"] = {pl.begin, pl.end};
         g["clip_start_frame"] = pl.s_star;
-        g["applied"] = !pl.empty() && info.options.mode != JmiMode::none;
+        g["applied"] = !pl.empty() && info.options.mode != JmiMode::none && !inj.empty_mask;
         break;
       }
+      if (inj.empty_mask) g["warning"] = "empty active mask: nothing injected";
       gestures.push_back(g);
     }
     const auto& t = result.timings;

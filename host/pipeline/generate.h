@@ -46,6 +46,7 @@ struct InjectedGesture {
   double start = 0, end = 0;  // seconds the clip was centred on
   std::vector<std::string> active_joints;
   bool manual_mask = false;
+  bool empty_mask = false;  // the computed mask is empty (and the mode uses it): nothing injected
 };
 
 struct PreparedUtterance {
@@ -59,6 +60,7 @@ struct PreparedUtterance {
 struct PreparedRequest {
   Request request;
   std::vector<PreparedUtterance> utterances;
+  std::vector<std::string> warnings;  // one line each, for stderr (e.g. an empty active mask)
 };
 
 // Reads and checks everything; InputError (file and problem) on any bad input.
