@@ -21,6 +21,33 @@ std::string describe(const std::vector<Word>& words, std::size_t i) {
   return "word " + std::to_string(i) + " " + io::quoted(words[i].text) + buf;
 }
 
+// WhisperX leaves `start` and `end` off words it could not align (numerals, some symbols). A
+// run of such words shares the gap between its timed neighbours evenly, in order; a run before
+// the first timed word fills [0, its start), one after the last sits at the last end (length
+// 0). docs/decisions.md states the rule.
+void interpolate_untimed(std::vector<Word>& words, const std::vector<bool>& timed,
+                         const std::string& origin) {
+  if (std::find(timed.begin(), timed.end(), true) == timed.end())
+    fail_input(origin, "no word has \"start\" and \"end\" times (run Whisper with word "
+                       "timestamps)");
+  for (std::size_t a = 0; a < words.size();) {
+    if (timed[a]) {
+      ++a;
+      continue;
+    }
+    std::size_t b = a;
+    while (b < words.size() && !timed[b]) ++b;  // untimed run [a, b)
+    const double from = a > 0 ? words[a - 1].end : 0.0;
+    const double to = b < words.size() ? std::max(from, words[b].start) : from;
+    const double step = (to - from) / double(b - a);
+    for (std::size_t i = a; i < b; ++i) {
+      words[i].start = from + step * double(i - a);
+      words[i].end = i + 1 == b ? to : from + step * double(i + 1 - a);
+    }
+    a = b;
+  }
+}
+
 }  // namespace
 
 void validate_words(const std::vector<Word>& words, const std::string& origin) {
@@ -45,6 +72,7 @@ std::vector<Word> parse_whisper_json(std::string_view text, const std::string& o
   if (!root.is_object()) root.fail("an object with \"segments\"");
   const JsonField segments = root.at("segments");
   std::vector<Word> words;
+  std::vector<bool> timed;
   const std::size_t n_seg = segments.array_size(kMaxWords);
   for (std::size_t s = 0; s < n_seg; ++s) {
     const JsonField seg = segments.at(s);
@@ -58,13 +86,19 @@ std::vector<Word> parse_whisper_json(std::string_view text, const std::string& o
       const JsonField w = list.at(i);
       Word word;
       word.text = trim(w.at("word").as_string());
-      word.start = w.at("start").as_number();
-      word.end = w.at("end").as_number();
+      // Neither time: interpolated below. Only one of them is a malformed word, refused here.
+      const bool has_times = w.has("start") || w.has("end");
+      if (has_times) {
+        word.start = w.at("start").as_number();
+        word.end = w.at("end").as_number();
+      }
       if (word.text.empty()) continue;
       words.push_back(std::move(word));
+      timed.push_back(has_times);
       if (words.size() > kMaxWords) fail_input(origin, "more than " + std::to_string(kMaxWords) + " words");
     }
   }
+  if (!words.empty()) interpolate_untimed(words, timed, origin);
   validate_words(words, origin);
   return words;
 }

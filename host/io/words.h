@@ -1,7 +1,8 @@
 #pragma once
 // Word timings: Praat TextGrid (long or short text format, as BEAT2 ships them; the tier named
 // `words`, else the first interval tier) or Whisper-style JSON (`segments[].words[]` with
-// `word`, `start`, `end` in seconds). And the per-frame word tokens the model reads.
+// `word`, `start`, `end` in seconds; words without both times, as WhisperX writes numerals,
+// get times interpolated from their neighbours). And the per-frame word tokens the model reads.
 #include <cstdint>
 #include <string>
 #include <string_view>
