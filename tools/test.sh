@@ -6,7 +6,8 @@
 #   sanitize  the same suite built with ASan + UBSan (build-asan, -fno-sanitize-recover=all),
 #             LeakSanitizer on, suppressions only for PoCL/LLVM/ocl-icd (fuzz/lsan.supp);
 #   fuzz      the libFuzzer harnesses (build-fuzz, clang-14) and fuzz/run.sh: every target on its
-#             committed corpus for SIGCL_FUZZ_SECONDS (default 30) seconds.
+#             committed corpus for SIGCL_FUZZ_SECONDS (default 30) seconds;
+#   format    tools/check-format.sh: the C++ sources against .clang-format (seconds).
 # Every stage runs even when an earlier one failed; the exit code is 1 if any did.
 # SIGCL_TEST_STAGES="normal sanitize" runs some of them.
 set -euo pipefail
@@ -31,6 +32,10 @@ sanitize() {
     ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs"
 }
 
+format() {
+  "$root/tools/check-format.sh"  # C++ sources against .clang-format (clang-format-14)
+}
+
 fuzz() {
   CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -DSIGCL_FUZZ=ON \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
@@ -42,8 +47,8 @@ fuzz() {
 "$root/tools/venv.sh"  # ONNX Runtime, for the tests that check sigcl against it (both suites)
 failed=()
 start=$SECONDS
-for stage in ${SIGCL_TEST_STAGES:-normal sanitize fuzz}; do
-  case "$stage" in normal|sanitize|fuzz) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
+for stage in ${SIGCL_TEST_STAGES:-normal format sanitize fuzz}; do
+  case "$stage" in normal|format|sanitize|fuzz) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
   t0=$SECONDS
   echo "== tools/test.sh: $stage"
   # A subshell with errexit ends the stage at its first failing command, not the script (an
