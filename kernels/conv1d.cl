@@ -1,5 +1,6 @@
-// 1-D convolution with bias and optional fused SiLU: the audio encoder's Conv1d stack over the
-// raw waveform (DESIGN §2 step 2). torch semantics: zero padding, any kernel, stride, channels.
+// 1-D convolution with bias and optional fused SiLU: the audio encoder's Conv1d stack over the raw
+// waveform (docs/design.md#denoiser, step 2). torch semantics: zero padding, any kernel, stride,
+// channels.
 //
 // x [B, Cin, Lin] channels-first; w [Cout, Cin, K] (torch); bias [Cout]. The host first packs
 // w and bias (conv1d_pack) into wp [Cin·K + 1, Cout16] — tap-major, the output channels

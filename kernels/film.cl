@@ -1,7 +1,7 @@
 // @requires vec16.cl
-// Assembly of the transformer input seq [B, N+1, D] (DESIGN §2 steps 5–8): the frame rows
-// (FiLM-modulated motion embedding next to the local condition) and the token row, each with
-// its sinusoidal position added, written straight into seq so no concat buffer exists.
+// Assembly of the transformer input seq [B, N+1, D] (docs/design.md#denoiser, steps 5–8): the
+// frame rows (FiLM-modulated motion embedding next to the local condition) and the token row,
+// each with its sinusoidal position added, written straight into seq so no concat buffer exists.
 // Each work-item writes 16 consecutive columns of one row with explicit float16 (see vec16.cl;
 // a per-element form measured 3× slower on PoCL: its two branches became gathers).
 

@@ -1,4 +1,4 @@
-// The model works on (x − motion_mean) / motion_std, per feature (DESIGN §1).
+// The model works on (x − motion_mean) / motion_std, per feature (docs/design.md#features).
 // Launched as (C, rows): the feature index is the work-item's dimension-0 id, so mean/std are
 // read contiguously and PoCL vectorises across features (a flat index with i % C measured 3×
 // slower: the modulo and the gather of mean[c] defeat the vectoriser).

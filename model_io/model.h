@@ -1,6 +1,6 @@
 #pragma once
 // A SiGnature model loaded from ONNX and validated against its own metadata (the contract of
-// DESIGN §2 and docs/model_format.md): config, vocabulary, weights, audio conv stack.
+// docs/design.md#onnx and docs/model_format.md): config, vocabulary, weights, audio conv stack.
 #include <cstdint>
 #include <map>
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 // The tensors a model of a given Config must hold: state_dict names and the shapes derived
-// from the config (DESIGN §2).
+// from the config (docs/design.md#denoiser).
 #include <cstdint>
 #include <string>
 #include <vector>

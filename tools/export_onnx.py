@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Export the SiGnature denoiser to ONNX (the contract of DESIGN §2, keys in docs/model_format.md).
+"""Export the SiGnature denoiser to ONNX (the contract of docs/design.md#onnx, keys in
+docs/model_format.md).
 
   tools/export_onnx.py --config paper|tiny|FILE.json --seed S --out F.onnx
                        [--checkpoint state_dict.pt] [--vocab words.txt]

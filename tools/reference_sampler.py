@@ -1,6 +1,6 @@
-"""The reference sampler of DESIGN §3–4 / docs/sampling.md, calling the PyTorch denoiser:
-cosine schedule, ddimK respacing, DDIM with η, Philox noise, Double-Take windows with the
-handshake, and JMI in the modes jmi / post / all-joints / none.
+"""The reference sampler of docs/design.md (#sampling, #jmi) and docs/sampling.md, calling the
+PyTorch denoiser: cosine schedule, ddimK respacing, DDIM with η, Philox noise, Double-Take
+windows with the handshake, and JMI in the modes jmi / post / all-joints / none.
 
 All windows of all utterances go through one model call per iteration. Arithmetic between model
 calls is float64; the model runs in float32. Outputs are the unfolded, trimmed final samples in

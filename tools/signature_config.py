@@ -1,4 +1,4 @@
-"""Hyper-parameters of the SiGnature denoiser (DESIGN §2), read from a JSON file.
+"""Hyper-parameters of the SiGnature denoiser (docs/design.md#denoiser), read from a JSON file.
 
 `load_config("paper" | "tiny" | path)` returns a SignatureConfig. Every field can be set from the
 JSON; what is absent takes the paper value. The ONNX metadata written by export_onnx.py is
@@ -43,7 +43,7 @@ class SignatureConfig:
     noise_schedule: str = "cosine"
     # Rows of the sin/cos table `pe`; None → max(T, window + 1) (pe[timestep] needs T rows).
     max_len: Optional[int] = None
-    # The reference audio stack of DESIGN §2; the last conv's `out` must equal d_audio.
+    # The reference audio stack of docs/design.md#denoiser; the last conv's `out` is d_audio.
     audio_convs: List[ConvSpec] = dataclasses.field(default_factory=lambda: [
         ConvSpec(5, 5, 0, 32), ConvSpec(5, 5, 0, 64), ConvSpec(8, 4, 2, 64),
         ConvSpec(8, 4, 2, 128), ConvSpec(4, 2, 1, 64)])

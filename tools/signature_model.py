@@ -1,5 +1,5 @@
-"""The SiGnature denoiser (Part I) of DESIGN §2 as a PyTorch module: the reference that
-export_onnx.py writes to ONNX and that the C++ engine reproduces.
+"""The SiGnature denoiser (Part I) of docs/design.md#denoiser as a PyTorch module: the reference
+that export_onnx.py writes to ONNX and that the C++ engine reproduces.
 
 Sequence layout: the transformer runs sequence-first, as MDM does: [N+1, B, d_model], position 0
 is the global token e, positions 1..N are the frames. (Sequence-first also keeps torch 1.13 off

@@ -1,4 +1,5 @@
-"""The 55-joint SMPL-X rig of DESIGN §1 (as host/motion/skeleton.cpp), for the Python tools."""
+"""The 55-joint SMPL-X rig of docs/design.md#features (as host/motion/skeleton.cpp), for the
+Python tools."""
 N_JOINTS = 55
 ROT_CHANNELS = 6 * N_JOINTS
 

@@ -1,16 +1,16 @@
 #pragma once
 // BVH export of an SMPL-X motion for Blender (and its parser, which the tests and tools use).
 //
-// Layout: the 55 joints in DESIGN §1 order as a depth-first hierarchy (a joint's children in
-// index order), joint names as smplx's; leaf joints end in an `End Site`. The root has
+// Layout: the 55 joints in docs/design.md#features order as a depth-first hierarchy (a joint's
+// children in index order), joint names as smplx's; leaf joints end in an `End Site`. The root has
 // `CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation`, every other joint
 // `CHANNELS 3 Zrotation Yrotation Xrotation`: the local rotation is R = Rz(z)·Ry(y)·Rx(x), in
 // degrees, applied to column vectors (the CMU convention Blender's importer reads). OFFSETs are
 // rest-pose bone vectors (child − parent) in metres; the rest pose has identity rotations, as
 // SMPL-X's, so channels are the SMPL-X local rotations unchanged. The root OFFSET is 0 and its
-// position channels are the world pelvis position (rest pelvis + trans), which importers that
-// add the OFFSET and those that do not read alike. Axes are SMPL-X's (+Y up, +Z forward):
-// Blender's BVH import defaults (Forward −Z, Up Y) stand the body upright on its floor.
+// position channels are the world pelvis position (rest pelvis + trans), which importers that add
+// the OFFSET and those that do not read alike. Axes are SMPL-X's (+Y up, +Z forward): Blender's BVH
+// import defaults (Forward −Z, Up Y) stand the body upright on its floor.
 #include <string>
 #include <vector>
 

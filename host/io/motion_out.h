@@ -1,6 +1,6 @@
 #pragma once
 // What `sigcl generate` writes: the denormalised motion [L, 337] as a BEAT2-compatible .npz
-// (DESIGN §5) and as BVH.
+// (docs/design.md#files) and as BVH.
 #include <string>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
-// The active-joint mask M_m of a gesture clip (DESIGN §4, docs/sampling.md "JMI"): the joints
-// that move enough to carry the gesture, plus their parents.
+// The active-joint mask M_m of a gesture clip (docs/design.md#active-mask, docs/sampling.md "JMI"):
+// the joints that move enough to carry the gesture, plus their parents.
 #include <array>
 #include <vector>
 

@@ -1,8 +1,9 @@
 #pragma once
-// The SiGnature denoiser f(x_t, t, audio, text, g) → x0_hat on the device (DESIGN §2), for a
-// batch of B windows of N frames. The step-invariant part (audio encoder, word embeddings,
-// FiLM γ/β, the condition c, the global projection) is computed once per generation by
-// condition(); a step then runs motion_in → FiLM + concat → token → encoder → motion_out.
+// The SiGnature denoiser f(x_t, t, audio, text, g) → x0_hat on the device
+// (docs/design.md#denoiser), for a batch of B windows of N frames. The step-invariant part (audio
+// encoder, word embeddings, FiLM γ/β, the condition c, the global projection) is computed once per
+// generation by condition(); a step then runs motion_in → FiLM + concat → token → encoder →
+// motion_out.
 #include <vector>
 
 #include "host/model/weights.h"

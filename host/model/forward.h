@@ -1,6 +1,6 @@
 #pragma once
-// One denoiser call on the five named inputs of the ONNX contract (DESIGN §2), so any runtime
-// can be checked against sigcl: `sigcl forward` and the golden tests use it.
+// One denoiser call on the five named inputs of the ONNX contract (docs/design.md#onnx), so any
+// runtime can be checked against sigcl: `sigcl forward` and the golden tests use it.
 #include <cstdint>
 #include <vector>
 

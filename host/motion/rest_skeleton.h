@@ -15,7 +15,7 @@ struct RestSkeleton {
 };
 
 // data/smplx_neutral_joints.csv: `index,name,parent,x,y,z` rows, '#' comments. Names and parents
-// must match DESIGN §1 exactly.
+// must match docs/design.md#features exactly.
 RestSkeleton parse_rest_skeleton_csv(const std::string& text, const std::string& origin);
 // The compiled-in neutral table (see the source notes in data/smplx_neutral_joints.csv).
 const RestSkeleton& neutral_rest_skeleton();

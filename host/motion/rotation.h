@@ -1,7 +1,7 @@
 #pragma once
-// Rotations as SMPL-X and the model use them, in double precision. Matrices are row-major and
-// act on column vectors (v' = R v), as smplx's batch_rodrigues. The 6D form is DESIGN §1's:
-// the first two ROWS [R00 R01 R02 R10 R11 R12], inverted by Gram-Schmidt.
+// Rotations as SMPL-X and the model use them, in double precision. Matrices are row-major and act
+// on column vectors (v' = R v), as smplx's batch_rodrigues. The 6D form is
+// docs/design.md#features': the first two ROWS [R00 R01 R02 R10 R11 R12], inverted by Gram-Schmidt.
 #include <array>
 
 namespace sigcl::motion {

@@ -1,5 +1,5 @@
 #pragma once
-// The SMPL-X rig of DESIGN §1 and the per-frame motion feature layout x_n.
+// The SMPL-X rig of docs/design.md#features and the per-frame motion feature layout x_n.
 #include <array>
 #include <string>
 #include <vector>

@@ -12,7 +12,7 @@ struct Layer {
   int out_channels, kernel, stride, padding;
 };
 
-// The reference stack of DESIGN §2 (1 s of 24 kHz audio → 30 frames, total stride 800).
+// The reference stack of docs/design.md#denoiser (1 s of 24 kHz audio → 30 frames, stride 800).
 const std::vector<Layer> kPaperStack = {
     {32, 5, 5, 0}, {64, 5, 5, 0}, {64, 8, 4, 2}, {128, 8, 4, 2}, {64, 4, 2, 1}};
 

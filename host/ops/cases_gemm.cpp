@@ -153,8 +153,8 @@ std::vector<OpCase> gemm_cases() {
     cases.push_back(make_case({5, 1, 1, v, A::none, true, false}));
     cases.push_back(make_case({13, 33, 600, v, A::gelu, true, true}));
   }
-  // The transformer layer (DESIGN §2, paper config) on 8 windows of 197 tokens: each candidate
-  // and the tuned choice. Their tests compare 64 rows spread over M.
+  // The transformer layer (docs/design.md#denoiser, paper config) on 8 windows of 197 tokens: each
+  // candidate and the tuned choice. Their tests compare 64 rows spread over M.
   const int transformer[4][2] = {{1536, 512}, {512, 512}, {1024, 512}, {512, 1024}};
   const std::optional<GemmVariant> each[] = {std::nullopt, GemmVariant::cpu, GemmVariant::tiled,
                                               GemmVariant::clblast};

@@ -1,6 +1,6 @@
 #pragma once
-// Assembly of the transformer input seq [B, N+1, D] (DESIGN §2 steps 5–8), D = d_model =
-// d_motion + d_cond. Both write into seq in place of a concat + add.
+// Assembly of the transformer input seq [B, N+1, D] (docs/design.md#denoiser, steps 5–8), D =
+// d_model = d_motion + d_cond. Both write into seq in place of a concat + add.
 #include "host/runtime/context.h"
 
 namespace sigcl::ops {

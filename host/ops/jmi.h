@@ -1,6 +1,6 @@
 #pragma once
-// Joint Motion Integration (DESIGN §4, docs/sampling.md "JMI"): the masked blend of gesture
-// clips into x0_hat, for every window of the batch in one launch.
+// Joint Motion Integration (docs/design.md#jmi, docs/sampling.md "JMI"): the masked blend of
+// gesture clips into x0_hat, for every window of the batch in one launch.
 //
 // The sampler describes a generation once with a JmiPlanBuilder (clips, masks, tags placed on
 // utterances and windows), uploads the plan, and calls jmi_blend on x0_hat at every iteration

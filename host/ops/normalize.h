@@ -1,5 +1,6 @@
 #pragma once
-// Normalise / denormalise motion features with motion_mean / motion_std [C] (DESIGN §1).
+// Normalise / denormalise motion features with motion_mean / motion_std [C]
+// (docs/design.md#features).
 #include "host/runtime/context.h"
 
 namespace sigcl::ops {

@@ -17,7 +17,7 @@ namespace sigcl::pipeline {
 
 using sampler::JmiMode;
 
-// One gesture clip of a request (DESIGN §4), already at 30 FPS.
+// One gesture clip of a request (docs/design.md#jmi), already at 30 FPS.
 struct Gesture {
   std::string name;
   int frames = 0;                  // N_m
