@@ -77,6 +77,17 @@ target_sources(sigcl_engine PRIVATE ${CMAKE_BINARY_DIR}/generated/smplx_neutral_
 file(GLOB SIGCL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(sigcl ${SIGCL_CLI_SOURCES})
 target_link_libraries(sigcl PRIVATE sigcl_engine CLI11::CLI11)
+# MPI is optional: with it, `mpirun -np N sigcl generate --manifest` shards over the ranks
+# (host/cli/mpi_world.h); without it the binary works alone and --shard K/N gives the same split.
+option(SIGCL_MPI "Use MPI when found" ON)
+if(SIGCL_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  target_link_libraries(sigcl PRIVATE MPI::MPI_C)
+  # OMPI_SKIP_MPICXX: the C API from C++, without the deprecated C++ bindings' library.
+  target_compile_definitions(sigcl PRIVATE SIGCL_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 if(SIGCL_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)

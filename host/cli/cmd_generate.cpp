@@ -6,18 +6,20 @@
 #include <mutex>
 
 #include "host/cli/commands.h"
+#include "host/cli/generate_scaled.h"
 #include "host/common/error.h"
 #include "host/pipeline/generate.h"
 #include "host/pipeline/manifest.h"
+#include "host/pipeline/shard.h"
 
 namespace sigcl::cli {
 namespace {
 
 struct Options {
   pipeline::UtteranceFiles one;
-  std::string model, manifest, out_dir, device, smplx_model, mode = "jmi";
+  std::string model, manifest, out_dir, device, smplx_model, mode = "jmi", shard;
   pipeline::GenerateOptions gen;
-  bool quiet = false;
+  bool quiet = false, resume = false;
 };
 
 // Prints "step k/K" on stderr at most once a second, and only once a run has lasted two
@@ -52,6 +54,9 @@ void run(Options& o) {
       throw InputError("--manifest replaces --audio, --words and --out; give one form");
     if (o.out_dir.empty()) throw InputError("--manifest needs --out-dir DIR");
     files = pipeline::load_manifest(o.manifest, o.out_dir);
+    pipeline::make_out_dir(o.out_dir);
+  } else if (scaled_requested(o.device, o.shard, o.resume)) {
+    throw InputError("a device list, --shard, --resume and mpirun need --manifest and --out-dir");
   } else {
     if (o.one.audio.empty() || o.one.words.empty() || o.one.out.empty())
       throw InputError("generate needs --audio, --words and --out (or --manifest and --out-dir)");
@@ -59,6 +64,10 @@ void run(Options& o) {
     files.push_back(o.one);
   }
   o.gen.mode = sampler::parse_jmi_mode(o.mode);
+  if (scaled_requested(o.device, o.shard, o.resume))
+    return run_generate_scaled({o.model, o.out_dir, o.device, o.shard, o.smplx_model, o.resume,
+                                o.quiet, o.gen},
+                               files);
   pipeline::check_output_paths(files);
 
   Progress progress(o.quiet);
@@ -120,6 +129,11 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("--smplx-model", o->smplx_model,
                   "SMPLX_NEUTRAL.npz: BVH offsets from J_regressor·v_template");
   add_device_option(*cmd, o->device);
+  cmd->add_option("--shard", o->shard,
+                  "K/N: only manifest utterances i with i mod N = K (0 <= K < N), as MPI rank K "
+                  "of N would");
+  cmd->add_flag("--resume", o->resume,
+                "Skip utterances whose outputs are complete (same model and settings)");
   cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   cmd->callback([o] { run(*o); });
 }
