@@ -9,3 +9,13 @@ add_dependencies(sigcl_tests sigcl)
 
 # One ctest entry per Catch2 test case, so failures are reported by name and ctest -j spreads them.
 catch_discover_tests(sigcl_tests)
+
+# Several devices in one process (tests/test_scale.cpp, hidden cases): PoCL exposing two
+# devices, alike and heterogeneous. One GEMM variant for every batch size: the byte comparisons
+# then do not depend on which variant a tuning run picked.
+foreach(pair "pthread pthread" "pthread basic")
+  string(REPLACE " " "_" name "${pair}")
+  add_test(NAME multi_device_${name} COMMAND sigcl_tests "[multi_device]")
+  set_tests_properties(multi_device_${name} PROPERTIES
+    ENVIRONMENT "POCL_DEVICES=${pair};SIGCL_GEMM_VARIANT=cpu")
+endforeach()
