@@ -19,3 +19,10 @@ foreach(pair "pthread pthread" "pthread basic")
   set_tests_properties(multi_device_${name} PROPERTIES
     ENVIRONMENT "POCL_DEVICES=${pair};SIGCL_GEMM_VARIANT=cpu")
 endforeach()
+
+# MPI ranks (tests/test_scale_mpi.cpp, hidden): two ranks on this machine against one process.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi_generate_two_ranks COMMAND sigcl_tests "[mpi]")
+  set_tests_properties(mpi_generate_two_ranks PROPERTIES
+    ENVIRONMENT "SIGCL_MPIEXEC=${MPIEXEC_EXECUTABLE};SIGCL_GEMM_VARIANT=cpu")
+endif()

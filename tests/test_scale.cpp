@@ -158,7 +158,7 @@ TEST_CASE("scale: the shard rule, its noise keys, and bad --shard values", "[sca
     test::check_input_error([&] { pipeline::parse_shard(bad); }, {"--shard", bad});
 }
 
-TEST_CASE("scale: --out-dir is made like mkdir -p; a file in the way is refused", "[scale]") {
+TEST_CASE("scale: --out-dir is made like mkdir -p, a file in the way is refused", "[scale]") {
   const std::string dir = test::temp_dir();
   pipeline::make_out_dir(dir + "/a/b/c");
   CHECK(fs::is_directory(dir + "/a/b/c"));
@@ -167,7 +167,7 @@ TEST_CASE("scale: --out-dir is made like mkdir -p; a file in the way is refused"
   test::check_input_error([&] { pipeline::make_out_dir(dir + "/file/sub"); }, {dir + "/file/sub"});
 }
 
-TEST_CASE("scale: devices as a list; repeats and empty items are refused", "[scale]") {
+TEST_CASE("scale: devices as a list, repeats and empty items are refused", "[scale]") {
   const auto all = cl::list_devices();
   CHECK(pipeline::select_devices(all, "all").size() == all.size());
   CHECK(pipeline::select_devices(all, "0").size() == 1);
@@ -177,7 +177,7 @@ TEST_CASE("scale: devices as a list; repeats and empty items are refused", "[sca
   test::check_input_error([&] { pipeline::select_devices(all, "0,"); }, {"0,", "empty item"});
 }
 
-TEST_CASE("scale: --shard runs write what a whole run writes; --resume skips complete outputs only", "[scale][cli]") {
+TEST_CASE("scale: --shard runs write what a whole run writes, --resume skips complete outputs only", "[scale][cli]") {
   const std::string dir = test::temp_dir();
   const std::string manifest = demo_manifest(dir, 5);
   const auto whole = run_generate(manifest, dir + "/whole", "");
