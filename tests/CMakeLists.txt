@@ -9,3 +9,20 @@ add_dependencies(sigcl_tests sigcl)
 
 # One ctest entry per Catch2 test case, so failures are reported by name and ctest -j spreads them.
 catch_discover_tests(sigcl_tests)
+
+# Several devices in one process (tests/test_scale.cpp, hidden cases): PoCL exposing two
+# devices, alike and heterogeneous. One GEMM variant for every batch size: the byte comparisons
+# then do not depend on which variant a tuning run picked.
+foreach(pair "pthread pthread" "pthread basic")
+  string(REPLACE " " "_" name "${pair}")
+  add_test(NAME multi_device_${name} COMMAND sigcl_tests "[multi_device]")
+  set_tests_properties(multi_device_${name} PROPERTIES
+    ENVIRONMENT "POCL_DEVICES=${pair};SIGCL_GEMM_VARIANT=cpu")
+endforeach()
+
+# MPI ranks (tests/test_scale_mpi.cpp, hidden): two ranks on this machine against one process.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi_generate_two_ranks COMMAND sigcl_tests "[mpi]")
+  set_tests_properties(mpi_generate_two_ranks PROPERTIES
+    ENVIRONMENT "SIGCL_MPIEXEC=${MPIEXEC_EXECUTABLE};SIGCL_GEMM_VARIANT=cpu")
+endif()
