@@ -9,3 +9,11 @@ add_dependencies(sigcl_tests sigcl)
 
 # One ctest entry per Catch2 test case, so failures are reported by name and ctest -j spreads them.
 catch_discover_tests(sigcl_tests)
+
+# tools/sigcl-eval's metric tests and a smoke run of tools/reproduce.py (docs/eval.md), on the
+# .venv of tools/venv.sh (librosa, onnxruntime): without it they fail, naming the interpreter.
+set(SIGCL_VENV_PYTHON ${CMAKE_SOURCE_DIR}/.venv/bin/python)
+add_test(NAME eval_metrics
+  COMMAND ${SIGCL_VENV_PYTHON} -m pytest -q -p no:cacheprovider tools/tests/test_eval.py
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(eval_metrics PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
