@@ -17,3 +17,8 @@ add_test(NAME eval_metrics
   COMMAND ${SIGCL_VENV_PYTHON} -m pytest -q -p no:cacheprovider tools/tests/test_eval.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(eval_metrics PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+add_test(NAME reproduce_smoke
+  COMMAND ${SIGCL_VENV_PYTHON} -m pytest -q -p no:cacheprovider tools/tests/test_reproduce.py
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(reproduce_smoke PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;SIGCL_CLI=$<TARGET_FILE:sigcl>")

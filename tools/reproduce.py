@@ -1,0 +1,289 @@
+#!/usr/bin/env python3
+"""The paper's tables as commands (docs/eval.md): runs sigcl on a model and an inputs folder,
+scores the outputs with tools/sigcl-eval's metrics and prints ours beside the paper's figures.
+
+  tools/reproduce.py table1|table2|table5 --model M.onnx --inputs DIR [--out DIR] [--sigcl BIN]
+                     [--steps K] [--seeds 0,1] [--bench-steps 1000,100,20]
+                     [--fgd-encoder E.onnx --fgd-reference REF.npz] [--mean-speed V.npy]
+
+  table1  FPS against DDIM steps (`sigcl bench --json`), the paper's Table 1 FPS column
+  table2  the four injection modes jmi / post / all-joints / none (`generate --jmi-mode`),
+          scored with FGD (with an encoder), Diversity, BC, Jerk, Accel: the paper's Table 2
+  table5  active vs non-active joint distances to the injected clip (target) and to the same
+          seed without injection (base): the paper's supplementary Table 5
+
+DIR holds speech audio (*.wav|*.flac|*.ogg), word timings (*.TextGrid or words.json), tags
+(tags.json or tagged_transcript.txt) and a gesture bank (bank/), as demo/ does. Writes
+OUT/tableN.md, OUT/tableN.png and OUT/tableN.json; the outputs it scores stay in OUT/.
+A model whose metadata says untrained gives numbers that measure the tool, not SiGnature.
+"""
+import argparse
+import glob
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+VENV = os.path.join(ROOT, ".venv")
+if __name__ == "__main__" and os.path.isfile(os.path.join(VENV, "bin", "python")) and \
+        os.path.realpath(sys.prefix) != os.path.realpath(VENV):
+    # librosa and onnxruntime live in the project's venv (tools/venv.sh)
+    os.execv(os.path.join(VENV, "bin", "python"), [os.path.join(VENV, "bin", "python")] + sys.argv)
+
+import matplotlib  # noqa: E402
+matplotlib.use("Agg")  # headless: no display needed
+import matplotlib.pyplot as plt  # noqa: E402
+
+import sigcl_eval  # noqa: E402
+from npz_io import atomic_write  # noqa: E402
+
+MODES = ("jmi", "post", "all-joints", "none")
+
+# /work/shared/paper figures, as printed: FGD and BC are shown ×10 ("×10⁻¹" in its captions).
+PAPER_TABLE1_FPS = {1000: 55, 100: 547, 20: 2802}
+PAPER_TABLE2 = {  # mode: (row name, FGD, Diversity, BC, Jerk, Accel)
+    "all-joints": ("Ours w/ IB", 22.54, 14.58, 7.49, 43.23, 3.24),
+    "post": ("Ours w/ JMI Post Integration", 16.28, 14.66, 7.76, 44.83, 3.34),
+    "jmi": ("Ours w/ JMI", 11.88, 14.10, 7.74, 40.31, 3.03),
+    "none": ("Ours (20 steps), Table 1: no injection", 5.48, 13.29, 6.84, 33.99, 2.59),
+}
+PAPER_TABLE5 = [  # speaker: active target, active base, non-active target, non-active base (cm)
+    ("Scott", 12.9, 28.6, 17.5, 7.3), ("Wayne", 14.5, 28.1, 20.7, 6.0),
+    ("Ayana", 12.6, 33.0, 21.2, 11.0), ("Sophie", 15.8, 29.7, 14.4, 3.1),
+    ("Lawrence", 11.8, 26.7, 18.4, 7.3)]
+UNTRAINED_NOTE = ("**Untrained model** (its metadata says `untrained`): random weights, so these "
+                  "numbers are NOT meaningful; they show the pipeline runs end to end. Run a "
+                  "trained export to compare with the paper.")
+
+
+class ReproduceError(ValueError):
+    pass
+
+
+def find_inputs(folder):
+    def first(*patterns):
+        for p in patterns:
+            hits = sorted(glob.glob(os.path.join(folder, p)))
+            if hits:
+                return hits[0]
+        return None
+    inputs = {"audio": first("*.wav", "*.flac", "*.ogg"), "words": first("*.TextGrid", "words.json"),
+              "tags": first("tags.json"), "tagged_transcript": first("tagged_transcript.txt"),
+              "bank": os.path.join(folder, "bank") if os.path.isfile(os.path.join(folder, "bank", "bank.json")) else None}
+    if not inputs["audio"] or not inputs["words"]:
+        raise ReproduceError(f"{folder}: expected speech audio (*.wav|*.flac|*.ogg) and word "
+                             "timings (*.TextGrid|words.json)")
+    return inputs
+
+
+def run(cmd):
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise ReproduceError(f"{' '.join(cmd[:2])} failed (exit {r.returncode}): "
+                             f"{(r.stderr or r.stdout).strip().splitlines()[-1:]}")
+    return r.stdout
+
+
+def untrained(args):
+    info = json.loads(run([args.sigcl, "inspect", args.model, "--json"]))
+    return bool(info.get("untrained"))
+
+
+def generate(args, inputs, mode, seed):
+    out = os.path.join(args.out, f"{mode}_seed{seed}.npz")
+    cmd = [args.sigcl, "generate", "--model", args.model, "--audio", inputs["audio"],
+           "--words", inputs["words"], "--jmi-mode", mode, "--steps", str(args.steps),
+           "--seed", str(seed), "--out", out, "-q"]
+    if inputs["tags"]:
+        cmd += ["--tags", inputs["tags"]]
+    elif inputs["tagged_transcript"]:
+        cmd += ["--tagged-transcript", inputs["tagged_transcript"]]
+    if inputs["bank"]:
+        cmd += ["--bank", inputs["bank"]]
+    run(cmd)
+    return out
+
+
+def score(args, inputs, outputs, base=None, fgd=True):
+    argv = list(outputs) + ["--model", args.model]
+    if inputs["bank"]:
+        argv += ["--bank", inputs["bank"]]
+    if base:
+        argv += ["--base", base]
+    if args.mean_speed:
+        argv += ["--mean-speed", args.mean_speed]
+    if fgd and args.fgd_encoder:
+        argv += ["--fgd-encoder", args.fgd_encoder, "--fgd-reference", args.fgd_reference]
+    return sigcl_eval.evaluate(sigcl_eval.parse_args(argv))
+
+
+def f(v, scale=1.0, digits=2):
+    return "–" if v is None else f"{v * scale:.{digits}f}"
+
+
+def markdown_table(head, rows):
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+    return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in rows])
+
+
+def write_outputs(args, name, text, doc, fig):
+    os.makedirs(args.out, exist_ok=True)
+    base = os.path.join(args.out, name)
+    atomic_write(base + ".md", (text + "\n").encode())
+    atomic_write(base + ".json", (json.dumps(doc, indent=2) + "\n").encode())
+    tmp = base + ".tmp.png"
+    fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    os.replace(tmp, base + ".png")
+    print(text)
+    print(f"\nwrote {base}.md, {base}.png, {base}.json")
+
+
+def header(args, title, is_untrained):
+    lines = [f"# {title}", "", f"model `{args.model}`, inputs `{args.inputs}`, "
+             f"{args.steps} DDIM steps, seeds {','.join(map(str, args.seeds))}", ""]
+    if is_untrained:
+        lines += [UNTRAINED_NOTE, ""]
+    return lines
+
+
+def table1(args, inputs, is_untrained):
+    path = os.path.join(args.out, "bench.json")
+    run([args.sigcl, "bench", "--model", args.model, "--steps", args.bench_steps, "--json", path,
+         "-q"])
+    with open(path) as fh:
+        bench = json.load(fh)
+    rows, ours = [], {}
+    for r in bench["records"]:
+        fps = r["fps"]["median"]
+        ours.setdefault(r["steps"], fps)
+        rows.append([str(r["steps"]), str(r["windows"]), str(r["frames"]), f"{fps:.1f}",
+                     str(PAPER_TABLE1_FPS.get(r["steps"], "–"))])
+    lines = header(args, "Table 1: FPS against DDIM steps", is_untrained or bench.get("untrained"))
+    lines += [f"device: {bench.get('device', '?')}; the paper's figures are from its GPU, ours are "
+              "from this device (FPS does not depend on the weights being trained)", "",
+              markdown_table(["steps", "windows", "frames", "FPS (ours)", "FPS (paper)"], rows)]
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ks = sorted(ours)
+    ax.plot(ks, [ours[k] for k in ks], "o-", label="sigcl (this device)")
+    pk = sorted(PAPER_TABLE1_FPS)
+    ax.plot(pk, [PAPER_TABLE1_FPS[k] for k in pk], "s--", label="paper")
+    ax.set(xscale="log", yscale="log", xlabel="DDIM steps", ylabel="FPS", title="Table 1: FPS")
+    ax.legend()
+    write_outputs(args, "table1", "\n".join(lines), {"bench": path, "fps": ours}, fig)
+
+
+def table2(args, inputs, is_untrained):
+    if not inputs["bank"] or not (inputs["tags"] or inputs["tagged_transcript"]):
+        raise ReproduceError(f"{args.inputs}: table2 needs tags and a gesture bank (bank/bank.json)")
+    results = {}
+    for mode in MODES:
+        outs = [generate(args, inputs, mode, s) for s in args.seeds]
+        _, _, agg = score(args, inputs, outs)
+        results[mode] = agg
+    rows = []
+    for mode in MODES:
+        a, p = results[mode], PAPER_TABLE2[mode]
+        rows.append([f"`{mode}`", p[0], f(a.get("fgd"), 10), f"{p[1]:.2f}",
+                     f(a["l1_diversity"]), f"{p[2]:.2f}", f(a["bc"], 10), f"{p[3]:.2f}",
+                     f(a["jerk"]), f"{p[4]:.2f}", f(a["accel"]), f"{p[5]:.2f}"])
+    lines = header(args, "Table 2: injection modes", is_untrained)
+    lines += ["FGD and BC ×10 as the paper prints them; Diversity = L1div (m); Jerk m/s³, Accel "
+              "m/s² of joint positions at 30 FPS. FGD needs --fgd-encoder/--fgd-reference "
+              "(docs/eval.md).", "",
+              markdown_table(["mode", "paper row", "FGD", "paper", "Diversity", "paper", "BC",
+                              "paper", "Jerk", "paper", "Accel", "paper"], rows)]
+    fig, axes = plt.subplots(1, 4, figsize=(13, 3.2))
+    for ax, (key, col, scale, label) in zip(axes, [("l1_diversity", 2, 1, "Diversity"),
+                                                   ("bc", 3, 10, "BC ×10"), ("jerk", 4, 1, "Jerk"),
+                                                   ("accel", 5, 1, "Accel")]):
+        x = range(len(MODES))
+        ours = [(results[m][key] or 0) * scale for m in MODES]
+        paper = [PAPER_TABLE2[m][col] for m in MODES]
+        ax.bar([i - 0.2 for i in x], ours, 0.4, label="sigcl")
+        ax.bar([i + 0.2 for i in x], paper, 0.4, label="paper")
+        ax.set_xticks(list(x), MODES, rotation=20)
+        ax.set_title(label)
+    axes[0].legend()
+    if is_untrained:
+        fig.suptitle("untrained model: not meaningful", color="red", y=1.04)
+    write_outputs(args, "table2", "\n".join(lines), {"modes": results, "untrained": is_untrained}, fig)
+
+
+def table5(args, inputs, is_untrained):
+    if not inputs["bank"] or not (inputs["tags"] or inputs["tagged_transcript"]):
+        raise ReproduceError(f"{args.inputs}: table5 needs tags and a gesture bank (bank/bank.json)")
+    per_seed = []
+    for s in args.seeds:
+        out, base = generate(args, inputs, "jmi", s), generate(args, inputs, "none", s)
+        _, _, agg = score(args, inputs, [out], base=base, fgd=False)
+        per_seed.append({"seed": s, "target": agg.get("jmi_target", {}), "base": agg.get("jmi_base", {})})
+    if not any(p["target"] for p in per_seed):
+        raise ReproduceError(f"{args.inputs}: no tag landed inside the speech: nothing to measure")
+
+    def mean(part, key):
+        vals = [p[part][key] for p in per_seed if p[part].get(key) is not None]
+        return sum(vals) / len(vals) if vals else None
+    ours = {f"{part}_{key}": mean(part, key) for part in ("target", "base")
+            for key in ("active_cm", "non_active_cm", "active_deg", "non_active_deg", "active_within")}
+    rows = [["sigcl (this model)", f(ours["target_active_cm"], digits=1), f(ours["base_active_cm"], digits=1),
+             f(ours["target_non_active_cm"], digits=1), f(ours["base_non_active_cm"], digits=1)]]
+    rows += [[f"paper: {n}"] + [f"{v:.1f}" for v in vals] for n, *vals in PAPER_TABLE5]
+    lines = header(args, "Table 5: joint-space distances for semantic injection", is_untrained)
+    lines += ["Mean Euclidean distance (cm) over the tag interval between the `jmi` output and the "
+              "injected clip (target) or the same seed with `--jmi-mode none` (base); joint "
+              "positions in the pelvis frame (docs/eval.md).", "",
+              markdown_table(["", "active: target", "active: base", "non-active: target",
+                              "non-active: base"], rows), "",
+              f"Rotation (geodesic, degrees) to the clip: active {f(ours['target_active_deg'], digits=1)}, "
+              f"non-active {f(ours['target_non_active_deg'], digits=1)}; fraction of the interval with "
+              f"every active joint within 0.1 m of the clip: {f(ours['target_active_within'])}."]
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    cols = ["target_active_cm", "base_active_cm", "target_non_active_cm", "base_non_active_cm"]
+    paper_mean = [sum(r[i + 1] for r in PAPER_TABLE5) / len(PAPER_TABLE5) for i in range(4)]
+    x = range(4)
+    ax.bar([i - 0.2 for i in x], [ours[c] or 0 for c in cols], 0.4, label="sigcl")
+    ax.bar([i + 0.2 for i in x], paper_mean, 0.4, label="paper (mean of 5 speakers)")
+    ax.set_xticks(list(x), ["active\ntarget", "active\nbase", "non-active\ntarget", "non-active\nbase"])
+    ax.set(ylabel="cm", title="Table 5" + (" (untrained: not meaningful)" if is_untrained else ""))
+    ax.legend()
+    write_outputs(args, "table5", "\n".join(lines), {"seeds": per_seed, "mean": ours,
+                                                     "untrained": is_untrained}, fig)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="reproduce.py", description=__doc__.split("\n")[0])
+    p.add_argument("table", choices=["table1", "table2", "table5"])
+    p.add_argument("--model", required=True)
+    p.add_argument("--inputs", required=True, help="folder like demo/")
+    p.add_argument("--out", default=os.path.join(ROOT, "out", "reproduce"))
+    p.add_argument("--sigcl", default=os.path.join(ROOT, "build", "sigcl"))
+    p.add_argument("--steps", type=int, default=20, help="DDIM steps of generate (default 20)")
+    p.add_argument("--seeds", default="0", help="comma-separated noise seeds (default 0)")
+    p.add_argument("--bench-steps", default="1000,100,20", help="table1's step counts")
+    p.add_argument("--fgd-encoder")
+    p.add_argument("--fgd-reference")
+    p.add_argument("--mean-speed", help="dataset per-joint mean speed .npy for BC")
+    args = p.parse_args(argv)
+    try:
+        args.seeds = [int(s) for s in args.seeds.split(",")]
+    except ValueError:
+        p.error("--seeds: expected comma-separated integers")
+    if bool(args.fgd_encoder) != bool(args.fgd_reference):
+        p.error("--fgd-encoder and --fgd-reference go together")
+    try:
+        if not os.path.isfile(args.sigcl):
+            raise ReproduceError(f"{args.sigcl}: no sigcl binary (build it, or give --sigcl)")
+        inputs = find_inputs(args.inputs)
+        os.makedirs(args.out, exist_ok=True)
+        is_untrained = untrained(args)
+        {"table1": table1, "table2": table2, "table5": table5}[args.table](args, inputs, is_untrained)
+    except (ReproduceError, sigcl_eval.EvalError, sigcl_eval.MotionFileError) as e:
+        print(f"reproduce.py: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
