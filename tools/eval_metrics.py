@@ -66,8 +66,8 @@ def motion_beats(speed_norm, start, end, order=BC_ORDER, threshold=BC_SPEED_THRE
 
 
 def gaussian_hit_rate(motion_times, audio_times, sigma=BC_SIGMA):
-    """Mean over audio beats of exp(−d²/2σ²), d the distance to the nearest motion beat (0 for a
-    beat with no motion beat at all); NaN without audio beats."""
+    """Mean over audio beats of exp(−d²/2σ²), d the distance to the nearest motion beat (0 for
+    a beat with no motion beat at all); NaN without audio beats."""
     a = np.asarray(audio_times, dtype=np.float64)
     m = np.asarray(motion_times, dtype=np.float64)
     if len(a) == 0:
@@ -155,6 +155,14 @@ def seam_mask(n_frames, window, overlap):
     return mask
 
 
+def stencil_touches(mask, width):
+    """[n − width + 1]: whether the stencil over frames t … t + width − 1 reads a masked frame."""
+    n = len(mask) - width + 1
+    if n <= 0:
+        return np.zeros(0, bool)
+    return np.any([mask[k:k + n] for k in range(width)], axis=0)
+
+
 def smoothness(joints, window=None, overlap=None, fps=FPS):
     """Mean jerk and acceleration over all frames and joints, and the same on the handshake seams
     and elsewhere when W, H are given (a stencil counts as a seam one when any frame it reads is a
@@ -165,8 +173,8 @@ def smoothness(joints, window=None, overlap=None, fps=FPS):
     if window is None or overlap is None:
         return out
     seam = seam_mask(len(joints), window, overlap)
-    acc_seam = seam[:-2] | seam[1:-1] | seam[2:] if len(seam) > 2 else np.zeros(0, bool)
-    jrk_seam = (seam[:-3] | seam[1:-2] | seam[2:-1] | seam[3:]) if len(seam) > 3 else np.zeros(0, bool)
+    acc_seam = stencil_touches(seam, 3)
+    jrk_seam = stencil_touches(seam, 4)
 
     def part(values, rows):
         return float(values[rows].mean()) if rows.any() else None
@@ -206,7 +214,8 @@ def jmi_distances(out_pos, out_quat, ref_pos, ref_quat, active, begin, end, ref_
             "active_cm": None if pos_a is None else 100 * pos_a,
             "non_active_cm": None if pos_n is None else 100 * pos_n,
             "active_deg": mean(r, active), "non_active_deg": mean(r, ~active),
-            "active_within": float(np.mean(d[:, active].max(axis=1) <= within)) if active.any() else None}
+            "active_within": (float(np.mean(d[:, active].max(axis=1) <= within))
+                              if active.any() else None)}
 
 
 # --- FGD ----------------------------------------------------------------------------------------

@@ -68,9 +68,11 @@ def find_inputs(folder):
             if hits:
                 return hits[0]
         return None
-    inputs = {"audio": first("*.wav", "*.flac", "*.ogg"), "words": first("*.TextGrid", "words.json"),
+    bank = os.path.join(folder, "bank")
+    inputs = {"audio": first("*.wav", "*.flac", "*.ogg"),
+              "words": first("*.TextGrid", "words.json"),
               "tags": first("tags.json"), "tagged_transcript": first("tagged_transcript.txt"),
-              "bank": os.path.join(folder, "bank") if os.path.isfile(os.path.join(folder, "bank", "bank.json")) else None}
+              "bank": bank if os.path.isfile(os.path.join(bank, "bank.json")) else None}
     if not inputs["audio"] or not inputs["words"]:
         raise ReproduceError(f"{folder}: expected speech audio (*.wav|*.flac|*.ogg) and word "
                              "timings (*.TextGrid|words.json)")
@@ -174,9 +176,14 @@ def table1(args, inputs, is_untrained):
     write_outputs(args, "table1", "\n".join(lines), {"bench": path, "fps": ours}, fig)
 
 
-def table2(args, inputs, is_untrained):
+def need_tags(args, inputs, table):
     if not inputs["bank"] or not (inputs["tags"] or inputs["tagged_transcript"]):
-        raise ReproduceError(f"{args.inputs}: table2 needs tags and a gesture bank (bank/bank.json)")
+        raise ReproduceError(f"{args.inputs}: {table} needs tags and a gesture bank "
+                             "(bank/bank.json)")
+
+
+def table2(args, inputs, is_untrained):
+    need_tags(args, inputs, "table2")
     results = {}
     for mode in MODES:
         outs = [generate(args, inputs, mode, s) for s in args.seeds]
@@ -208,17 +215,18 @@ def table2(args, inputs, is_untrained):
     axes[0].legend()
     if is_untrained:
         fig.suptitle("untrained model: not meaningful", color="red", y=1.04)
-    write_outputs(args, "table2", "\n".join(lines), {"modes": results, "untrained": is_untrained}, fig)
+    write_outputs(args, "table2", "\n".join(lines), {"modes": results, "untrained": is_untrained},
+                  fig)
 
 
 def table5(args, inputs, is_untrained):
-    if not inputs["bank"] or not (inputs["tags"] or inputs["tagged_transcript"]):
-        raise ReproduceError(f"{args.inputs}: table5 needs tags and a gesture bank (bank/bank.json)")
+    need_tags(args, inputs, "table5")
     per_seed = []
     for s in args.seeds:
         out, base = generate(args, inputs, "jmi", s), generate(args, inputs, "none", s)
         _, _, agg = score(args, inputs, [out], base=base, fgd=False)
-        per_seed.append({"seed": s, "target": agg.get("jmi_target", {}), "base": agg.get("jmi_base", {})})
+        per_seed.append({"seed": s, "target": agg.get("jmi_target", {}),
+                         "base": agg.get("jmi_base", {})})
     if not any(p["target"] for p in per_seed):
         raise ReproduceError(f"{args.inputs}: no tag landed inside the speech: nothing to measure")
 
@@ -226,9 +234,10 @@ def table5(args, inputs, is_untrained):
         vals = [p[part][key] for p in per_seed if p[part].get(key) is not None]
         return sum(vals) / len(vals) if vals else None
     ours = {f"{part}_{key}": mean(part, key) for part in ("target", "base")
-            for key in ("active_cm", "non_active_cm", "active_deg", "non_active_deg", "active_within")}
-    rows = [["sigcl (this model)", f(ours["target_active_cm"], digits=1), f(ours["base_active_cm"], digits=1),
-             f(ours["target_non_active_cm"], digits=1), f(ours["base_non_active_cm"], digits=1)]]
+            for key in ("active_cm", "non_active_cm", "active_deg", "non_active_deg",
+                        "active_within")}
+    cols = ["target_active_cm", "base_active_cm", "target_non_active_cm", "base_non_active_cm"]
+    rows = [["sigcl (this model)"] + [f(ours[c], digits=1) for c in cols]]
     rows += [[f"paper: {n}"] + [f"{v:.1f}" for v in vals] for n, *vals in PAPER_TABLE5]
     lines = header(args, "Table 5: joint-space distances for semantic injection", is_untrained)
     lines += ["Mean Euclidean distance (cm) over the tag interval between the `jmi` output and the "
@@ -236,16 +245,17 @@ def table5(args, inputs, is_untrained):
               "positions in the pelvis frame (docs/eval.md).", "",
               markdown_table(["", "active: target", "active: base", "non-active: target",
                               "non-active: base"], rows), "",
-              f"Rotation (geodesic, degrees) to the clip: active {f(ours['target_active_deg'], digits=1)}, "
-              f"non-active {f(ours['target_non_active_deg'], digits=1)}; fraction of the interval with "
+              "Rotation (geodesic, degrees) to the clip: active "
+              f"{f(ours['target_active_deg'], digits=1)}, non-active "
+              f"{f(ours['target_non_active_deg'], digits=1)}; fraction of the interval with "
               f"every active joint within 0.1 m of the clip: {f(ours['target_active_within'])}."]
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    cols = ["target_active_cm", "base_active_cm", "target_non_active_cm", "base_non_active_cm"]
     paper_mean = [sum(r[i + 1] for r in PAPER_TABLE5) / len(PAPER_TABLE5) for i in range(4)]
     x = range(4)
     ax.bar([i - 0.2 for i in x], [ours[c] or 0 for c in cols], 0.4, label="sigcl")
     ax.bar([i + 0.2 for i in x], paper_mean, 0.4, label="paper (mean of 5 speakers)")
-    ax.set_xticks(list(x), ["active\ntarget", "active\nbase", "non-active\ntarget", "non-active\nbase"])
+    ax.set_xticks(list(x), ["active\ntarget", "active\nbase", "non-active\ntarget",
+                            "non-active\nbase"])
     ax.set(ylabel="cm", title="Table 5" + (" (untrained: not meaningful)" if is_untrained else ""))
     ax.legend()
     write_outputs(args, "table5", "\n".join(lines), {"seeds": per_seed, "mean": ours,
@@ -278,7 +288,8 @@ def main(argv=None):
         inputs = find_inputs(args.inputs)
         os.makedirs(args.out, exist_ok=True)
         is_untrained = untrained(args)
-        {"table1": table1, "table2": table2, "table5": table5}[args.table](args, inputs, is_untrained)
+        tables = {"table1": table1, "table2": table2, "table5": table5}
+        tables[args.table](args, inputs, is_untrained)
     except (ReproduceError, sigcl_eval.EvalError, sigcl_eval.MotionFileError) as e:
         print(f"reproduce.py: {e}", file=sys.stderr)
         return 2

@@ -10,6 +10,7 @@ defaults to the summary's `audio`. Bad input: one line naming the file and the p
 nothing written.
 """
 import argparse
+import functools
 import json
 import os
 import sys
@@ -49,6 +50,7 @@ class Motion:
         self.rot = rot
 
 
+@functools.lru_cache(maxsize=None)  # an 80 MB model is read once, not once per output
 def model_window(model_path):
     """(W, H) from an ONNX model's signature.window / signature.overlap metadata."""
     import onnx
@@ -60,7 +62,8 @@ def model_window(model_path):
     try:
         return int(meta["signature.window"]), int(meta["signature.overlap"])
     except (KeyError, ValueError):
-        raise EvalError(f"{model_path}: metadata signature.window/overlap: missing or not an integer") from None
+        raise EvalError(f"{model_path}: metadata signature.window/overlap: missing or not an "
+                        "integer") from None
 
 
 def window_rule(args, summary):
@@ -180,21 +183,27 @@ def evaluate(args):
     if args.audio and len(args.audio) not in (1, len(args.outputs)):
         raise EvalError("--audio: give one for every output, or one per output")
     if bool(args.fgd_encoder) != bool(args.fgd_reference or args.fgd_save_latents):
-        raise EvalError("--fgd-encoder needs --fgd-reference REF.npz or --fgd-save-latents (and back)")
+        raise EvalError("--fgd-encoder needs --fgd-reference REF.npz or --fgd-save-latents "
+                        "(and they need it)")
     bank = load_bank(args.bank) if args.bank else None
     mean_speed = None
     if args.mean_speed:
         mean_speed = np.load(args.mean_speed).astype(np.float64).reshape(-1)
         if mean_speed.shape != (N_JOINTS,) or not (mean_speed > 0).all():
-            raise EvalError(f"{args.mean_speed}: expected {N_JOINTS} positive per-joint mean speeds (m/s)")
+            raise EvalError(f"{args.mean_speed}: expected {N_JOINTS} positive per-joint mean "
+                            "speeds (m/s)")
     base = Motion(args.base, rest) if args.base else None
     records, motions, audio_cache = [], [], {}
     for i, path in enumerate(args.outputs):
         s_path = args.summary[i] if args.summary else os.path.splitext(path)[0] + ".json"
-        summary = read_json(s_path, "the summary") if (args.summary or os.path.isfile(s_path)) else None
+        has_summary = args.summary or os.path.isfile(s_path)
+        summary = read_json(s_path, "the summary") if has_summary else None
         motion = Motion(path, rest)
         motions.append(motion)
-        audio = args.audio[i if len(args.audio) > 1 else 0] if args.audio else (summary or {}).get("audio")
+        if args.audio:
+            audio = args.audio[i if len(args.audio) > 1 else 0]
+        else:
+            audio = (summary or {}).get("audio")
         if not audio:
             raise EvalError(f"{path}: no speech: give --audio (the summary {s_path} names none)")
         if audio not in audio_cache:
@@ -296,17 +305,18 @@ def table(records, agg):
 def parse_args(argv):
     p = argparse.ArgumentParser(prog="sigcl-eval", description=__doc__.split("\n")[0])
     p.add_argument("outputs", nargs="+", help="BEAT2 .npz files written by sigcl generate")
-    p.add_argument("--audio", action="append", help="speech (one, or one per output; default: the summary's)")
+    p.add_argument("--audio", action="append",
+                   help="speech (one, or one per output; default: the summary's)")
     p.add_argument("--summary", action="append", help="summary JSON per output (default OUT.json)")
     p.add_argument("--bank", help="gesture bank folder: compare each tag with its clip")
     p.add_argument("--base", help="an output without injection (--jmi-mode none): Table 5's base")
-    p.add_argument("--mean-speed", help=".npy [55] per-joint mean speed of the dataset (m/s), for BC")
+    p.add_argument("--mean-speed", help=".npy [55]: the dataset's per-joint mean speed (m/s)")
     p.add_argument("--window", type=int, help="Double-Take W (default: the model's)")
     p.add_argument("--overlap", type=int, help="Double-Take H (default: the model's)")
     p.add_argument("--model", help="ONNX model whose metadata gives W and H")
     p.add_argument("--fgd-encoder", help="motion-encoder ONNX [B, T, 330|165] -> latents")
     p.add_argument("--fgd-reference", help=".npz with latents [N, D] of the reference set")
-    p.add_argument("--fgd-save-latents", help="write the outputs' latents here (to make a reference)")
+    p.add_argument("--fgd-save-latents", help="write the outputs' latents here (a reference)")
     p.add_argument("--json", help="write the scores here (format sigcl-eval-1)")
     return p.parse_args(argv)
 
@@ -324,7 +334,8 @@ def main(argv=None):
                                    "joints": [JOINT_NAMES[j] for j in em.UPPER_BODY],
                                    "mean_speed": args.mean_speed or "each motion's own"},
                 "jmi_within_metres": em.JMI_WITHIN_METRES,
-                "positions": "world (FK + trans) for BC, diversity, smoothness; pelvis frame for JMI"}
+                "positions": "world (FK + trans) for BC, diversity, smoothness; "
+                             "pelvis frame for JMI"}
     doc = {"format": FORMAT, "settings": settings, "outputs": records, "aggregate": agg}
     print(table(records, agg))
     if args.json:

@@ -135,7 +135,7 @@ class TestJmi:
         clip_rv[:, [1, 4, 7, 10]] += 0.5  # the left leg differs
         active = np.zeros(N_JOINTS, bool)
         active[[14, 17, 19, 21]] = True
-        o, c = Rotation.from_rotvec(out_rv.reshape(-1, 3)), Rotation.from_rotvec(clip_rv.reshape(-1, 3))
+        o, c = (Rotation.from_rotvec(rv.reshape(-1, 3)) for rv in (out_rv, clip_rv))
         op, cp = (forward_kinematics(r, None, rest, root_frame=True) for r in (o, c))
         d = em.jmi_distances(op, o.as_quat().reshape(40, -1, 4), cp, c.as_quat().reshape(30, -1, 4),
                              active, 0, 40, ref_start=5)
@@ -154,7 +154,8 @@ class TestJmi:
 class TestFk:
     def test_rest_pose_is_the_rest_skeleton(self):
         rest = rest_joints()
-        pos = forward_kinematics(Rotation.identity(2 * N_JOINTS), np.array([[0, 0, 0], [1, 2, 3.0]]))
+        trans = np.array([[0, 0, 0], [1, 2, 3.0]])
+        pos = forward_kinematics(Rotation.identity(2 * N_JOINTS), trans)
         assert np.allclose(pos[0], rest) and np.allclose(pos[1], rest + [1, 2, 3])
 
     def test_root_frame_ignores_the_root(self):
@@ -202,7 +203,8 @@ class TestFgd:
         with np.load(ref) as z:
             assert z["latents"].shape == (20, 4)  # 200 frames in windows of 10
         out = str(tmp_path / "s.json")
-        assert sigcl_eval.main(files + ["--fgd-encoder", enc, "--fgd-reference", ref, "--json", out]) == 0
+        argv = files + ["--fgd-encoder", enc, "--fgd-reference", ref, "--json", out]
+        assert sigcl_eval.main(argv) == 0
         with open(out) as f:
             assert json.load(f)["aggregate"]["fgd"] == pytest.approx(0, abs=1e-4)
 
