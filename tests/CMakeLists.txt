@@ -26,3 +26,15 @@ if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   set_tests_properties(mpi_generate_two_ranks PROPERTIES
     ENVIRONMENT "SIGCL_MPIEXEC=${MPIEXEC_EXECUTABLE};SIGCL_GEMM_VARIANT=cpu")
 endif()
+# tools/sigcl-eval's metric tests and a smoke run of tools/reproduce.py (docs/eval.md), on the
+# .venv of tools/venv.sh (librosa, onnxruntime): without it they fail, naming the interpreter.
+set(SIGCL_VENV_PYTHON ${CMAKE_SOURCE_DIR}/.venv/bin/python)
+add_test(NAME eval_metrics
+  COMMAND ${SIGCL_VENV_PYTHON} -m pytest -q -p no:cacheprovider tools/tests/test_eval.py
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(eval_metrics PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+add_test(NAME reproduce_smoke
+  COMMAND ${SIGCL_VENV_PYTHON} -m pytest -q -p no:cacheprovider tools/tests/test_reproduce.py
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(reproduce_smoke PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;SIGCL_CLI=$<TARGET_FILE:sigcl>")
