@@ -52,6 +52,7 @@ add_custom_command(
 file(GLOB_RECURSE SIGCL_HOST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/host/*.cpp ${CMAKE_SOURCE_DIR}/model_io/*.cpp)
 list(FILTER SIGCL_HOST_SOURCES EXCLUDE REGEX "/host/cli/")
+list(FILTER SIGCL_HOST_SOURCES EXCLUDE REGEX "/host/render/")  # its own library (cairo, ffmpeg)
 
 add_library(sigcl_engine STATIC ${SIGCL_HOST_SOURCES} ${SIGCL_EMBEDDED_CPP})
 target_include_directories(sigcl_engine PUBLIC ${CMAKE_SOURCE_DIR})
@@ -73,10 +74,15 @@ file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/smplx_neutral_joints.cpp
   CONTENT "// Generated from data/smplx_neutral_joints.csv by CMakeLists.txt.\nnamespace sigcl::motion {\nextern const char* const kSmplxNeutralJointsCsv;\nconst char* const kSmplxNeutralJointsCsv = R\"csv(@SIGCL_SMPLX_TABLE_TEXT@)csv\";\n}\n"
   @ONLY)
 target_sources(sigcl_engine PRIVATE ${CMAKE_BINARY_DIR}/generated/smplx_neutral_joints.cpp)
+# glTF export (host/io/gltf.cpp) uses the header-only tinygltf (Debian's libtinygltf-dev).
+find_path(SIGCL_TINYGLTF_INCLUDE tiny_gltf.h REQUIRED)
+target_include_directories(sigcl_engine SYSTEM PRIVATE ${SIGCL_TINYGLTF_INCLUDE})
+# Rendering (sigcl render): host/render, a library of its own.
+add_subdirectory(host/render)
 
 file(GLOB SIGCL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(sigcl ${SIGCL_CLI_SOURCES})
-target_link_libraries(sigcl PRIVATE sigcl_engine CLI11::CLI11)
+target_link_libraries(sigcl PRIVATE sigcl_engine CLI11::CLI11 sigcl_render)
 
 if(SIGCL_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)

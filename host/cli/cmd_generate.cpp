@@ -106,6 +106,7 @@ void add_generate_command(CLI::App& app) {
                   ".npy [d_global] sentence embedding (default: zeros)");
   cmd->add_option("--out,-o", o->one.out, "BEAT2 .npz to write (a .json summary goes beside it)");
   cmd->add_option("--bvh", o->one.bvh, "Also write a BVH for Blender");
+  cmd->add_option("--gltf", o->one.gltf, "Also write a glTF 2.0 binary (.glb): skeleton + animation");
   cmd->add_option("--manifest", o->manifest, "JSON-lines batch: one utterance per line");
   cmd->add_option("--out-dir", o->out_dir, "Output folder for --manifest");
   cmd->add_option("--steps", o->gen.steps, "DDIM steps (default 20)");
@@ -118,7 +119,7 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("--vmin", o->gen.mask.v_min, "Active-joint variance floor (default 1e-4)");
   cmd->add_option("--depth", o->gen.mask.parent_depth, "Ancestors added per active joint (default 1)");
   cmd->add_option("--smplx-model", o->smplx_model,
-                  "SMPLX_NEUTRAL.npz: BVH offsets from J_regressor·v_template");
+                  "SMPLX_NEUTRAL.npz: BVH/glTF offsets from J_regressor·v_template");
   add_device_option(*cmd, o->device);
   cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   cmd->callback([o] { run(*o); });

@@ -12,6 +12,7 @@ void add_gesture_mask_command(CLI::App& app);
 void add_forward_command(CLI::App& app);
 void add_generate_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 
 // The --device option every device-using command shares (index, cpu/gpu, or name substring).
 CLI::Option* add_device_option(CLI::App& cmd, std::string& spec);

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   sigcl::cli::add_forward_command(app);
   sigcl::cli::add_generate_command(app);
   sigcl::cli::add_bench_command(app);
+  sigcl::cli::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@
 #include "host/io/audio.h"
 #include "host/io/bvh.h"
 #include "host/io/embedding.h"
+#include "host/io/gltf.h"
 #include "host/io/input_file.h"
 #include "host/io/json_input.h"
 #include "host/io/motion_out.h"
@@ -94,7 +95,7 @@ std::string summary_path(const std::string& npz_path) {
 void check_output_paths(const std::vector<UtteranceFiles>& files) {
   std::vector<std::string> seen;
   for (const auto& f : files) {
-    for (const std::string& path : {f.out, f.bvh, f.out.empty() ? "" : summary_path(f.out)}) {
+    for (const std::string& path : {f.out, f.bvh, f.gltf, f.out.empty() ? "" : summary_path(f.out)}) {
       if (path.empty()) continue;
       const std::filesystem::path p(path);
       const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
@@ -206,6 +207,7 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
     const motion::PoseTrack track = io::features_to_pose_track(out.motion, L);
     files.add(pu.files.out, io::beat2_npz(track).to_bytes());
     if (!pu.files.bvh.empty()) files.add(pu.files.bvh, io::format_bvh(skeleton, track, motion::kFps));
+    if (!pu.files.gltf.empty()) files.add(pu.files.gltf, io::format_glb(skeleton, track, motion::kFps));
 
     nlohmann::json gestures = nlohmann::json::array();
     for (std::size_t i = 0; i < pu.injected.size(); ++i) {
@@ -256,7 +258,7 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
           {"sample", t.sample_seconds},
           {"readback", t.readback_seconds},
           {"total", t.total()}}},
-        {"outputs", {{"npz", pu.files.out}, {"bvh", pu.files.bvh}}},
+        {"outputs", {{"npz", pu.files.out}, {"bvh", pu.files.bvh}, {"gltf", pu.files.gltf}}},
         {"gestures", gestures}};
     // Paths and words come from the user as bytes: invalid UTF-8 is replaced, not fatal.
     files.add(summary_path(pu.files.out),

@@ -23,6 +23,7 @@ struct UtteranceFiles {
   std::string global_embedding;   // .npy, optional
   std::string out;                // BEAT2 .npz to write
   std::string bvh;                // optional
+  std::string gltf;               // optional .glb
   std::optional<std::uint32_t> utterance_id;  // noise key word (default: its position)
   std::string where;              // "manifest.jsonl: line 3", for messages
 };
@@ -76,7 +77,7 @@ struct RunInfo {
   GenerateOptions options;
 };
 
-// Writes each utterance's .npz (+ .bvh) and the JSON summary beside the .npz
+// Writes each utterance's .npz (+ .bvh, .glb) and the JSON summary beside the .npz
 // (OUT.npz → OUT.json). Returns the paths written, in order.
 std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Result& result,
                                        const motion::RestSkeleton& skeleton, const RunInfo& info);
