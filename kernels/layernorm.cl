@@ -4,7 +4,8 @@
 // One work-item per row, explicit float16 over the row (13% faster than float8 on PoCL/AVX-512)
 // and three passes (sum, centred sum of squares, write): the row (2 KiB at d_model = 512) stays
 // in L1, and the two-pass variance keeps full precision where the row mean is large. Local
-// memory and barriers are slow on PoCL, which is why there is no work-group reduction.
+// memory and barriers are slow on PoCL; layernorm_group below is the work-group variant for
+// GPUs, and the tuner (host/ops/variant_tuning.h) picks between the two by measurement.
 
 inline float ln_hsum16(float16 v) {
   const float8 t = v.lo + v.hi;
@@ -62,4 +63,63 @@ __kernel void layernorm_rows(const int rows, const int D, const float eps, const
     vstore16(fma((vload16(0, s + c) - mean) * inv, vload16(0, gamma + c), vload16(0, beta + c)), 0,
             o + c);
   for (int c = D16; c < D; ++c) o[c] = fma((s[c] - mean) * inv, gamma[c], beta[c]);
+}
+
+// The GPU-shaped variant: one work-group of LN_LOCAL work-items per row (LN_LOCAL a power of
+// two, set by host/ops/layernorm.cpp), columns strided by LN_LOCAL so a group's loads coalesce,
+// and the two row sums reduced as a tree in local memory. Same three passes and precision as
+// layernorm_rows; each work-item re-reads only the columns it wrote, so `out` aliasing `x`
+// needs no global fence.
+#ifndef LN_LOCAL
+#define LN_LOCAL 128
+#endif
+#if LN_LOCAL & (LN_LOCAL - 1)
+#error "LN_LOCAL must be a power of two"
+#endif
+
+// Σ over the work-group of each item's v. Every work-item of the group must call it (it holds
+// barriers); `red` is free again when it returns.
+inline float ln_group_sum(__local float* red, const float v) {
+  const int lid = get_local_id(0);
+  red[lid] = v;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  for (int s = LN_LOCAL / 2; s > 0; s >>= 1) {
+    if (lid < s) red[lid] += red[lid + s];
+    barrier(CLK_LOCAL_MEM_FENCE);
+  }
+  const float total = red[0];
+  barrier(CLK_LOCAL_MEM_FENCE);  // everyone has read red[0] before the next call writes
+  return total;
+}
+
+__kernel __attribute__((reqd_work_group_size(LN_LOCAL, 1, 1))) void layernorm_group(
+    const int rows, const int D, const float eps, const int add, __global const float* x,
+    __global const float* r, __global const float* gamma, __global const float* beta,
+    __global float* out) {
+  __local float red[LN_LOCAL];
+  const int row = get_group_id(0), lid = get_local_id(0);
+  // rows is the group count, so `row` is always in range and no item leaves before a barrier.
+  const size_t base = (size_t)row * D;
+  __global const float* xr = x + base;
+  __global float* o = out + base;
+  float acc = 0.0f;
+  if (add) {
+    __global const float* rr = r + base;
+    for (int c = lid; c < D; c += LN_LOCAL) {
+      const float t = xr[c] + rr[c];
+      o[c] = t;
+      acc += t;
+    }
+  } else {
+    for (int c = lid; c < D; c += LN_LOCAL) acc += xr[c];
+  }
+  __global const float* s = add ? (__global const float*)o : xr;
+  const float mean = ln_group_sum(red, acc) / (float)D;
+  float sq = 0.0f;
+  for (int c = lid; c < D; c += LN_LOCAL) {
+    const float d = s[c] - mean;
+    sq = fma(d, d, sq);
+  }
+  const float inv = 1.0f / sqrt(ln_group_sum(red, sq) / (float)D + eps);
+  for (int c = lid; c < D; c += LN_LOCAL) o[c] = fma((s[c] - mean) * inv, gamma[c], beta[c]);
 }

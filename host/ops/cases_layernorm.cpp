@@ -29,10 +29,12 @@ std::vector<float> layernorm_reference(const std::vector<float>& x, const std::v
 }
 
 // in_place: out is x's buffer (the post-LN layers overwrite their residual stream).
-OpCase make_case(bool add, int rows, int D, bool in_place) {
+// variant: each one forced, or the tuned choice.
+OpCase make_case(bool add, int rows, int D, bool in_place,
+                 LayerNormVariant variant = LayerNormVariant::tuned) {
   const std::string op = add ? "add_layernorm" : "layernorm";
-  const std::string shape =
-      "rows=" + std::to_string(rows) + " D=" + std::to_string(D) + (in_place ? " in-place" : "");
+  const std::string shape = "rows=" + std::to_string(rows) + " D=" + std::to_string(D) +
+                            (in_place ? " in-place " : " ") + layernorm_variant_name(variant);
   const double bytes = ((add ? 3.0 : 2.0) * rows * D + 2.0 * D) * sizeof(float);
   return prepared_case(op, shape, {{"rows", rows}, {"D", D}}, bytes, 0, [=](cl::Context& ctx) {
     const std::size_t n = std::size_t(rows) * D;
@@ -43,9 +45,11 @@ OpCase make_case(bool add, int rows, int D, bool in_place) {
     auto bufs = upload_all(ctx, {&x, &r, &gamma, &beta});
     const int out = add_output(ctx, bufs, in_place, 0, n);
     PreparedCase p;
-    p.run = [&ctx, bufs, out, add, rows, D] {
+    p.run = [&ctx, bufs, out, add, rows, D, variant] {
       auto& b = *bufs;
-      if (add)
+      if (variant != LayerNormVariant::tuned)
+        layernorm_with(ctx, variant, b[0], add ? &b[1] : nullptr, b[2], b[3], b[out], rows, D);
+      else if (add)
         add_layernorm(ctx, b[0], b[1], b[2], b[3], b[out], rows, D);
       else
         layernorm(ctx, b[0], b[2], b[3], b[out], rows, D);
@@ -64,11 +68,23 @@ std::vector<OpCase> layernorm_cases() {
   // 1576 = 8 windows × 197 rows (the paper's sequence buffer); 1579 and 197 are not multiples of
   // the rows per group; D = 45 exercises the scalar tail after the float16 body.
   // 12608 rows = 64 windows × 197: the DRAM-sized case (2 × 26 MB).
-  return {make_case(false, 1, 512, false),        make_case(false, 1579, 512, false),
-          make_case(false, 64 * 197, 512, false), make_case(false, 197, 45, true),
-          make_case(false, 1576, 512, false),     make_case(true, 1, 512, true),
-          make_case(true, 1579, 512, true),       make_case(true, 197, 45, false),
-          make_case(true, 1576, 512, true)};
+  std::vector<OpCase> cases = {
+      make_case(false, 1, 512, false),        make_case(false, 1579, 512, false),
+      make_case(false, 64 * 197, 512, false), make_case(false, 197, 45, true),
+      make_case(false, 1576, 512, false),     make_case(true, 1, 512, true),
+      make_case(true, 1579, 512, true),       make_case(true, 197, 45, false),
+      make_case(true, 1576, 512, true)};
+  // Each variant forced: D = 45 and 33 (fewer columns than work-items, not a multiple of
+  // them), D = 1, D = 1000 (several columns per work-item and a partial last stride).
+  for (auto v : {LayerNormVariant::row, LayerNormVariant::group}) {
+    cases.push_back(make_case(false, 1, 45, false, v));
+    cases.push_back(make_case(false, 7, 1, true, v));
+    cases.push_back(make_case(true, 5, 33, true, v));
+    cases.push_back(make_case(true, 3, 1000, false, v));
+    cases.push_back(make_case(false, 1576, 512, false, v));
+    cases.push_back(make_case(true, 1576, 512, true, v));
+  }
+  return cases;
 }
 
 }  // namespace sigcl::ops

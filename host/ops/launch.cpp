@@ -1,5 +1,7 @@
 #include "host/ops/launch.h"
 
+#include <vector>
+
 #include "host/common/error.h"
 
 namespace sigcl::ops {
@@ -17,6 +19,52 @@ void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, s
     ctx.launch(k, cl::Range(cols, rows), cl::Range(l, 1));
   else
     ctx.launch(k, cl::Range(cols, rows, planes), cl::Range(l, 1, 1));
+}
+
+namespace {
+
+[[noreturn]] void over_limit(const cl::Kernel& k, const std::string& what, std::size_t value,
+                             const std::string& limit, std::size_t bound) {
+  throw RuntimeError("kernel " + k.name() + ": " + what + " " + std::to_string(value) +
+                     " exceeds " + limit + " " + std::to_string(bound));
+}
+
+}  // namespace
+
+void check_launch_limits(const cl::Context& ctx, const cl::Kernel& k, const cl::Range& local) {
+  const cl_device_id dev = ctx.device().id;
+  std::size_t items = 1;
+  for (cl_uint d = 0; d < local.dims; ++d) items *= local.v[d];
+  cl_uint dims = 0;
+  SIGCL_CL(clGetDeviceInfo(dev, CL_DEVICE_MAX_WORK_ITEM_DIMENSIONS, sizeof(dims), &dims,
+                                 nullptr));
+  std::vector<std::size_t> item_sizes(dims);
+  SIGCL_CL(clGetDeviceInfo(dev, CL_DEVICE_MAX_WORK_ITEM_SIZES,
+                                 dims * sizeof(std::size_t), item_sizes.data(), nullptr));
+  for (cl_uint d = 0; d < local.dims && d < dims; ++d)
+    if (local.v[d] > item_sizes[d])
+      over_limit(k, "local size[" + std::to_string(d) + "]", local.v[d],
+                 "CL_DEVICE_MAX_WORK_ITEM_SIZES[" + std::to_string(d) + "]", item_sizes[d]);
+  if (items > ctx.device().max_work_group_size)
+    over_limit(k, "work-group size", items, "CL_DEVICE_MAX_WORK_GROUP_SIZE",
+               ctx.device().max_work_group_size);
+  std::size_t kernel_max = 0;
+  cl_ulong local_bytes = 0;
+  SIGCL_CL(clGetKernelWorkGroupInfo(k.get(), dev, CL_KERNEL_WORK_GROUP_SIZE,
+                                          sizeof(kernel_max), &kernel_max, nullptr));
+  SIGCL_CL(clGetKernelWorkGroupInfo(k.get(), dev, CL_KERNEL_LOCAL_MEM_SIZE,
+                                          sizeof(local_bytes), &local_bytes, nullptr));
+  if (items > kernel_max)
+    over_limit(k, "work-group size", items, "CL_KERNEL_WORK_GROUP_SIZE", kernel_max);
+  if (local_bytes > ctx.device().local_mem_bytes)
+    over_limit(k, "local memory bytes", local_bytes, "CL_DEVICE_LOCAL_MEM_SIZE",
+               ctx.device().local_mem_bytes);
+}
+
+void launch_checked(cl::Context& ctx, const cl::Kernel& k, cl::Range global, cl::Range local,
+                    const std::string& label) {
+  check_launch_limits(ctx, k, local);
+  ctx.launch(k, global, local, label);
 }
 
 void require(bool ok, const char* op, const std::string& what) {

@@ -19,6 +19,16 @@ std::size_t contiguous_local(std::size_t n);
 void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, std::size_t rows,
                       std::size_t planes = 1);
 
+// Checks `local` against the device's max work-group size and max work-item sizes, the
+// kernel's CL_KERNEL_WORK_GROUP_SIZE and its local memory (CL_KERNEL_LOCAL_MEM_SIZE) against
+// the device's. Throws RuntimeError naming the kernel, the limit and both numbers.
+void check_launch_limits(const cl::Context& ctx, const cl::Kernel& k, const cl::Range& local);
+// check_launch_limits, then ctx.launch. For the work-group kernels whose local size and local
+// arrays come from the host (-D): a device with smaller limits gets a clear error, not
+// CL_INVALID_WORK_GROUP_SIZE.
+void launch_checked(cl::Context& ctx, const cl::Kernel& k, cl::Range global, cl::Range local,
+                    const std::string& label = {});
+
 // Argument checks: each throws InputError with one line naming the op, the field and what was
 // expected, before anything is enqueued.
 void require(bool ok, const char* op, const std::string& what);

@@ -1,17 +1,85 @@
 #include "host/ops/layernorm.h"
 
+#include <algorithm>
+
+#include "host/ops/gemm.h"
 #include "host/ops/launch.h"
+#include "host/ops/variant_tuning.h"
 
 namespace sigcl::ops {
 namespace {
 
-// Rows per work-group: each work-item owns a row, so this only sets how many rows one PoCL
-// task runs (fewer, larger groups cost less scheduling).
+// Rows per work-group of layernorm_rows: each work-item owns a row, so this only sets how many
+// rows one PoCL task runs (fewer, larger groups cost less scheduling).
 constexpr std::size_t kRowsPerGroup = 4;
 
-void launch_layernorm(cl::Context& ctx, const char* op, const cl::Buffer& x, const cl::Buffer* r,
-                      const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out,
-                      int rows, int D, float eps) {
+// Bump when a kernel changes enough to invalidate earlier decisions.
+constexpr const char* kTuningVersion = "layernorm.v1";
+
+// layernorm_group's LN_LOCAL: about four columns per work-item, a power of two in [32, 256],
+// within the device's work-group limit.
+std::size_t group_local(const cl::Context& ctx, int D) {
+  std::size_t l = 32;
+  while (l < 256 && l * 4 < std::size_t(D)) l *= 2;
+  while (l > 1 && l > ctx.device().max_work_group_size) l /= 2;
+  return l;
+}
+
+void run_variant(cl::Context& ctx, LayerNormVariant v, const cl::Buffer& x, const cl::Buffer* r,
+                 const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out,
+                 int rows, int D, float eps) {
+  if (v == LayerNormVariant::group) {
+    const std::size_t l = group_local(ctx, D);
+    cl::Kernel& k = ctx.cached_kernel("layernorm.cl", "layernorm_group",
+                                      "-DLN_LOCAL=" + std::to_string(l));
+    k.args(rows, D, eps, r ? 1 : 0, x, r ? *r : x, gamma, beta, out);
+    launch_checked(ctx, k, cl::Range(std::size_t(rows) * l), cl::Range(l), "layernorm_group");
+    return;
+  }
+  cl::Kernel& k = ctx.cached_kernel("layernorm.cl", "layernorm_rows");
+  k.args(rows, D, eps, r ? 1 : 0, x, r ? *r : x, gamma, beta, out);
+  ctx.launch(k, cl::Range(rows), cl::Range(kRowsPerGroup));
+}
+
+// The tuned variant for (D, rows bucket, add): timed on the bucket's representative rows
+// (gemm_bucket's classes: one row, one window, a batch of windows).
+LayerNormVariant tuned(cl::Context& ctx, int rows, int D, bool add) {
+  const int bucket = gemm_bucket(rows);
+  const std::string key = std::string(kTuningVersion) + " d=" + std::to_string(D) + " " +
+                          gemm_bucket_name(bucket) + (add ? " add" : "");
+  static const LayerNormVariant order[] = {LayerNormVariant::row, LayerNormVariant::group};
+  const int choice = tuned_variant_memo(ctx, key, [&] {
+    const int m = gemm_bucket_representative(bucket);
+    const std::size_t n = std::size_t(m) * D;
+    auto bufs = std::make_shared<std::vector<cl::Buffer>>();
+    for (std::size_t count : {n, n, n, std::size_t(D), std::size_t(D)}) {
+      std::vector<float> v(count);
+      for (std::size_t i = 0; i < count; ++i) v[i] = float(i % 7) * 0.25f;  // any finite rows
+      bufs->push_back(ctx.upload(v));
+    }
+    std::vector<VariantCandidate> c;
+    for (LayerNormVariant v : order) {
+      auto go = [&ctx, bufs, v, add, D](int r) {
+        auto& b = *bufs;
+        run_variant(ctx, v, b[0], add ? &b[1] : nullptr, b[3], b[4], b[2], r, D, kLayerNormEps);
+      };
+      c.push_back({layernorm_variant_name(v), [go] { go(1); }, [go, m] { go(m); }});
+    }
+    return c;
+  });
+  return order[choice];
+}
+
+}  // namespace
+
+const char* layernorm_variant_name(LayerNormVariant v) {
+  return v == LayerNormVariant::row ? "row" : v == LayerNormVariant::group ? "group" : "tuned";
+}
+
+void layernorm_with(cl::Context& ctx, LayerNormVariant variant, const cl::Buffer& x,
+                    const cl::Buffer* r, const cl::Buffer& gamma, const cl::Buffer& beta,
+                    const cl::Buffer& out, int rows, int D, float eps) {
+  const char* op = r ? "add_layernorm" : "layernorm";
   require_positive(op, "D", D);
   require(rows >= 0, op, "rows = " + std::to_string(rows) + ", expected ≥ 0");
   require(eps > 0, op, "eps must be > 0");
@@ -22,22 +90,19 @@ void launch_layernorm(cl::Context& ctx, const char* op, const cl::Buffer& x, con
   require_elements(op, "beta", beta, D);
   require_elements(op, "out", out, n);
   if (rows == 0) return;
-  cl::Kernel& k = ctx.cached_kernel("layernorm.cl", "layernorm_rows");
-  k.args(rows, D, eps, r ? 1 : 0, x, r ? *r : x, gamma, beta, out);
-  ctx.launch(k, cl::Range(rows), cl::Range(kRowsPerGroup));
+  if (variant == LayerNormVariant::tuned) variant = tuned(ctx, rows, D, r != nullptr);
+  run_variant(ctx, variant, x, r, gamma, beta, out, rows, D, eps);
 }
-
-}  // namespace
 
 void layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& gamma,
                const cl::Buffer& beta, const cl::Buffer& out, int rows, int D, float eps) {
-  launch_layernorm(ctx, "layernorm", x, nullptr, gamma, beta, out, rows, D, eps);
+  layernorm_with(ctx, LayerNormVariant::tuned, x, nullptr, gamma, beta, out, rows, D, eps);
 }
 
 void add_layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& r,
                    const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out, int rows,
                    int D, float eps) {
-  launch_layernorm(ctx, "add_layernorm", x, &r, gamma, beta, out, rows, D, eps);
+  layernorm_with(ctx, LayerNormVariant::tuned, x, &r, gamma, beta, out, rows, D, eps);
 }
 
 }  // namespace sigcl::ops

@@ -6,6 +6,12 @@ namespace sigcl::ops {
 
 constexpr float kLayerNormEps = 1e-5f;
 
+// row: one work-item per row (CPUs); group: one work-group per row with a local-memory tree
+// reduction (GPUs); tuned: the faster of the two for this device and shape class, measured
+// once (host/ops/variant_tuning.h).
+enum class LayerNormVariant { tuned, row, group };
+const char* layernorm_variant_name(LayerNormVariant v);
+
 // out[r, :] = (x[r, :] − mean) / sqrt(var + eps) · gamma + beta, over rows × D row-major with
 // the biased variance; gamma and beta are [D]. out may alias x.
 void layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& gamma,
@@ -16,5 +22,10 @@ void layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& gamma,
 void add_layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& r,
                    const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out, int rows,
                    int D, float eps = kLayerNormEps);
+
+// Either of the above with a given variant (r nullptr: plain LayerNorm): for tests and perf.
+void layernorm_with(cl::Context& ctx, LayerNormVariant variant, const cl::Buffer& x,
+                    const cl::Buffer* r, const cl::Buffer& gamma, const cl::Buffer& beta,
+                    const cl::Buffer& out, int rows, int D, float eps = kLayerNormEps);
 
 }  // namespace sigcl::ops
