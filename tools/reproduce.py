@@ -142,9 +142,10 @@ def write_outputs(args, name, text, doc, fig):
     print(f"\nwrote {base}.md, {base}.png, {base}.json")
 
 
-def header(args, title, is_untrained):
-    lines = [f"# {title}", "", f"model `{args.model}`, inputs `{args.inputs}`, "
-             f"{args.steps} DDIM steps, seeds {','.join(map(str, args.seeds))}", ""]
+def header(args, title, is_untrained, run_line=None):
+    run_line = run_line or (f"inputs `{args.inputs}`, {args.steps} DDIM steps, seeds "
+                            f"{','.join(map(str, args.seeds))}")
+    lines = [f"# {title}", "", f"model `{args.model}`, {run_line}", ""]
     if is_untrained:
         lines += [UNTRAINED_NOTE, ""]
     return lines
@@ -162,9 +163,15 @@ def table1(args, inputs, is_untrained):
         ours.setdefault(r["steps"], fps)
         rows.append([str(r["steps"]), str(r["windows"]), str(r["frames"]), f"{fps:.1f}",
                      str(PAPER_TABLE1_FPS.get(r["steps"], "–"))])
-    lines = header(args, "Table 1: FPS against DDIM steps", is_untrained or bench.get("untrained"))
-    lines += [f"device: {bench.get('device', '?')}; the paper's figures are from its GPU, ours are "
-              "from this device (FPS does not depend on the weights being trained)", "",
+    device = bench.get("device", {})
+    lines = header(args, "Table 1: FPS against DDIM steps", False, "`sigcl bench` (synthetic "
+                   "request)")
+    if is_untrained or bench.get("untrained"):
+        lines += ["Untrained model: the FPS is what this device gives for this model's shape "
+                  "(the weights' values do not change the work); its motion would not be "
+                  "meaningful.", ""]
+    lines += [f"device: {device.get('name', '?') if isinstance(device, dict) else device}; the "
+              "paper's figures are from its GPU, ours from this device.", "",
               markdown_table(["steps", "windows", "frames", "FPS (ours)", "FPS (paper)"], rows)]
     fig, ax = plt.subplots(figsize=(5, 3.5))
     ks = sorted(ours)

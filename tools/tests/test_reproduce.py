@@ -1,4 +1,4 @@
-"""Smoke run of tools/reproduce.py table2 and table5 on the tiny model and demo/ (ctest
+"""Smoke run of tools/reproduce.py table1, table2 and table5 on the tiny model and demo/ (ctest
 reproduce_smoke): every mode generated, scored and tabulated beside the paper, the untrained
 warning printed, the plots written. SIGCL_CLI names the sigcl binary (tests/CMakeLists.txt)."""
 import json
@@ -15,9 +15,18 @@ MODEL = os.path.join(ROOT, "tests", "data", "tiny.onnx")
 DEMO = os.path.join(ROOT, "demo")
 
 
-def run(table, out):
+def run(table, out, *extra):
     return reproduce.main([table, "--model", MODEL, "--inputs", DEMO, "--out", str(out),
-                           "--sigcl", SIGCL, "--steps", "2"])
+                           "--sigcl", SIGCL, "--steps", "2", *extra])
+
+
+def test_table1(tmp_path):
+    assert run("table1", tmp_path, "--bench-steps", "20,2") == 0
+    md = (tmp_path / "table1.md").read_text()
+    assert "| FPS (ours) | FPS (paper) |" in md and "| 2802 |" in md
+    fps = json.loads((tmp_path / "table1.json").read_text())["fps"]
+    assert set(fps) == {"20", "2"} and all(v > 0 for v in fps.values())
+    assert (tmp_path / "table1.png").stat().st_size > 10000
 
 
 def test_table2(tmp_path):
