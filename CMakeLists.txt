@@ -51,14 +51,14 @@ add_custom_command(
 
 file(GLOB_RECURSE SIGCL_HOST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/host/*.cpp ${CMAKE_SOURCE_DIR}/model_io/*.cpp)
-list(FILTER SIGCL_HOST_SOURCES EXCLUDE REGEX "/host/cli/")
+list(FILTER SIGCL_HOST_SOURCES EXCLUDE REGEX "/host/(cli|ops_harness)/")
 
 add_library(sigcl_engine STATIC ${SIGCL_HOST_SOURCES} ${SIGCL_EMBEDDED_CPP})
 target_include_directories(sigcl_engine PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(sigcl_engine PUBLIC
   CL_TARGET_OPENCL_VERSION=120 CL_USE_DEPRECATED_OPENCL_1_2_APIS)
 target_link_libraries(sigcl_engine PUBLIC
-  OpenCL::Headers OpenCL::OpenCL clblast Eigen3::Eigen onnx onnx_proto protobuf::libprotobuf
+  OpenCL::Headers OpenCL::OpenCL clblast onnx onnx_proto protobuf::libprotobuf
   nlohmann_json::nlohmann_json)
 
 # File formats (host/io): audio via libsndfile, libvorbisfile (Ogg) and libsoxr, .npz via libzip (zlib), JSON via nlohmann.
@@ -74,9 +74,19 @@ file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/smplx_neutral_joints.cpp
   @ONLY)
 target_sources(sigcl_engine PRIVATE ${CMAKE_BINARY_DIR}/generated/smplx_neutral_joints.cpp)
 
+# The op harness (host/ops_harness: every op vs its Eigen/scalar reference, op timing) and the
+# benchmarks (bench/) are libraries of their own over the engine: the CLI and the tests link
+# them, an application embedding the engine does not. Eigen is the harness's private business.
+file(GLOB SIGCL_OPS_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/ops_harness/*.cpp)
+add_library(sigcl_ops_harness STATIC ${SIGCL_OPS_HARNESS_SOURCES})
+target_link_libraries(sigcl_ops_harness PUBLIC sigcl_engine PRIVATE Eigen3::Eigen)
+file(GLOB SIGCL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+add_library(sigcl_bench STATIC ${SIGCL_BENCH_SOURCES})
+target_link_libraries(sigcl_bench PUBLIC sigcl_ops_harness sigcl_engine)
+
 file(GLOB SIGCL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(sigcl ${SIGCL_CLI_SOURCES})
-target_link_libraries(sigcl PRIVATE sigcl_engine CLI11::CLI11)
+target_link_libraries(sigcl PRIVATE sigcl_bench sigcl_ops_harness sigcl_engine CLI11::CLI11)
 
 if(SIGCL_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
@@ -84,9 +94,6 @@ if(SIGCL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# The benchmark harness (bench/*.cpp) is part of the engine library: `sigcl bench` and the tests use it.
-file(GLOB SIGCL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
-target_sources(sigcl_engine PRIVATE ${SIGCL_BENCH_SOURCES})
 # Fuzz harnesses: libFuzzer binaries with SIGCL_FUZZ, and (with the tests) the replay of the
 # committed corpus and regression inputs as ctests.
 add_subdirectory(fuzz)

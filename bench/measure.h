@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 #include "model_io/config.h"
 
 namespace sigcl::bench {

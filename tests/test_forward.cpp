@@ -6,7 +6,7 @@
 
 #include "host/io/npz.h"
 #include "host/model/forward.h"
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 #include "tests/support.h"
 
 using namespace sigcl;

@@ -8,7 +8,7 @@
 #include "host/common/error.h"
 #include "host/ops/gemm.h"
 #include "host/ops/gemm_tuning.h"
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 #include "host/ops/tuning_cache.h"
 #include "tests/support.h"
 

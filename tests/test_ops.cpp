@@ -2,7 +2,7 @@
 // One TEST_CASE per op so ctest reports and parallelises them by name.
 #include <catch2/catch.hpp>
 
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 #include "tests/support.h"
 
 using namespace sigcl;
@@ -22,39 +22,16 @@ void check_op(const std::string& name) {
   CHECK(n > 0);
 }
 
-// The ops this file checks; the last test keeps it in step with the harness table.
-const std::vector<std::string> kOps = {
-    "normalize", "denormalize", "gemm", "attention", "layernorm", "add_layernorm", "gelu",
-    "silu", "film_concat", "token_row", "embedding", "gather_rows", "copy_window_rows",
-    "concat_cols", "conv1d", "noise_normal", "ddim_step", "handshake", "jmi_blend"};
-
 }  // namespace
 
-TEST_CASE("op normalize matches its reference", "[ops]") { check_op("normalize"); }
-TEST_CASE("op denormalize matches its reference", "[ops]") { check_op("denormalize"); }
-TEST_CASE("op layernorm matches its reference", "[ops]") { check_op("layernorm"); }
-TEST_CASE("op add_layernorm matches its reference", "[ops]") { check_op("add_layernorm"); }
-TEST_CASE("op gelu matches its reference", "[ops]") { check_op("gelu"); }
-TEST_CASE("op silu matches its reference", "[ops]") { check_op("silu"); }
-TEST_CASE("op film_concat matches its reference", "[ops]") { check_op("film_concat"); }
-TEST_CASE("op token_row matches its reference", "[ops]") { check_op("token_row"); }
-TEST_CASE("op embedding matches its reference", "[ops]") { check_op("embedding"); }
-TEST_CASE("op gather_rows matches its reference", "[ops]") { check_op("gather_rows"); }
-TEST_CASE("op copy_window_rows matches its reference", "[ops]") { check_op("copy_window_rows"); }
-TEST_CASE("op concat_cols matches its reference", "[ops]") { check_op("concat_cols"); }
-TEST_CASE("op conv1d matches its reference", "[ops]") { check_op("conv1d"); }
-TEST_CASE("op noise_normal matches its reference", "[ops]") { check_op("noise_normal"); }
-TEST_CASE("op ddim_step matches its reference", "[ops]") { check_op("ddim_step"); }
-TEST_CASE("op handshake matches its reference", "[ops]") { check_op("handshake"); }
-TEST_CASE("op jmi_blend matches its reference", "[ops]") { check_op("jmi_blend"); }
-TEST_CASE("op gemm matches its reference", "[ops]") { check_op("gemm"); }
-TEST_CASE("op attention matches its reference", "[ops]") { check_op("attention"); }
+// One test per op of host/ops_harness/op_list.h, named by it, so ctest reports them apart.
+#define SIGCL_OP_TEST(op) \
+  TEST_CASE("op " #op " matches its reference", "[ops]") { check_op(#op); }
+SIGCL_OP_NAMES(SIGCL_OP_TEST)
+#undef SIGCL_OP_TEST
 
-TEST_CASE("every op of the harness table has a test case here", "[ops]") {
-  for (const auto& name : ops::op_names(ops::all_cases())) {
-    INFO("op " << name << " is in the harness but not in tests/test_ops.cpp's kOps");
-    CHECK(std::find(kOps.begin(), kOps.end(), name) != kOps.end());
-  }
+TEST_CASE("op_list.h names exactly the ops of the harness's cases", "[ops]") {
+  CHECK(ops::op_names(ops::all_cases()) == ops::listed_op_names());
 }
 
 TEST_CASE("the ops CLI runs the table and refuses unknown ops", "[ops][cli]") {

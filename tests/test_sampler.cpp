@@ -5,7 +5,7 @@
 
 #include "host/io/npz.h"
 #include "host/pipeline/pipeline.h"
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 #include "tests/support.h"
 
 using namespace sigcl;

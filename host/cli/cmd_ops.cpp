@@ -5,7 +5,7 @@
 
 #include "host/cli/commands.h"
 #include "host/common/error.h"
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 
 namespace sigcl::cli {
 namespace {

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <vector>
 
+#include "host/common/random_floats.h"
 #include "host/ops/gemm_launch.h"
-#include "host/ops/harness.h"
 #include "host/ops/tuning_cache.h"
+#include "host/runtime/timing.h"
 
 namespace sigcl::ops::detail {
 namespace {
@@ -25,25 +26,20 @@ std::vector<GemmVariant> candidates(const cl::DeviceInfo& device) {
 }
 
 // Median of up to three timed runs. The warm-up (which compiles) runs on one row, and a
-// candidate whose first timed run is over 3× the best so far stops there: it has lost. On PoCL
-// the GPU candidates are 10–25× slower, so this keeps the first-run cost near one run of each.
+// candidate whose timed run is over 3× the best so far stops there: it has lost. On PoCL the
+// GPU candidates are 10–25× slower, so this keeps the first-run cost near one run of each.
 double time_candidate(cl::Context& ctx, GemmVariant v, const PackedLinear& layer,
                       const LinearArgs& args, double best_so_far) {
-  using clock = std::chrono::steady_clock;
   LinearArgs one = args;
   one.M = 1;
-  linear_with(ctx, v, layer, one);
-  ctx.finish();
-  std::vector<double> times;
-  for (int i = 0; i < 3; ++i) {
-    const auto t0 = clock::now();
-    linear_with(ctx, v, layer, args);
-    ctx.finish();
-    times.push_back(std::chrono::duration<double>(clock::now() - t0).count());
-    if (times.back() > 3 * best_so_far) break;
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  cl::TimingLimits limits;
+  limits.min_total_seconds = 0;
+  limits.min_repeats = limits.max_repeats = 3;
+  limits.give_up_above = 3 * best_so_far;
+  return cl::time_runs(
+             ctx, [&] { linear_with(ctx, v, layer, args); }, limits,
+             [&] { linear_with(ctx, v, layer, one); })
+      .median_seconds;
 }
 
 nlohmann::json measure(cl::Context& ctx, const PackedLinear& layer, int bucket) {

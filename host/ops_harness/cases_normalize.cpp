@@ -1,5 +1,5 @@
 // Harness cases for normalise / denormalise: a scalar reference per element.
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 #include "host/ops/normalize.h"
 
 namespace sigcl::ops {

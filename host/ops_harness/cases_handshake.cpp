@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 #include "host/ops/handshake.h"
 
 namespace sigcl::ops {

@@ -1,5 +1,5 @@
 // Harness cases for copy_window_rows / concat_cols: scalar references over the index maps.
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 #include "host/ops/slices.h"
 
 namespace sigcl::ops {

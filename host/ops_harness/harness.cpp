@@ -1,4 +1,4 @@
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,15 +9,20 @@ namespace sigcl::ops {
 
 std::vector<OpCase> all_cases() {
   std::vector<OpCase> all;
-  for (auto list : {normalize_cases, gemm_cases, attention_cases, layernorm_cases,
-                    activation_cases, film_cases, token_row_cases, embedding_cases,
-                    gather_rows_cases, slices_cases, conv1d_cases, noise_cases, ddim_cases,
-                    handshake_cases, jmi_cases}) {
+#define SIGCL_CASE_LIST_FN(list) list##_cases,
+  for (auto list : {SIGCL_OP_CASE_LISTS(SIGCL_CASE_LIST_FN)}) {
+#undef SIGCL_CASE_LIST_FN
     auto cases = list();
     all.insert(all.end(), std::make_move_iterator(cases.begin()),
                std::make_move_iterator(cases.end()));
   }
   return all;
+}
+
+std::vector<std::string> listed_op_names() {
+#define SIGCL_OP_NAME(op) #op,
+  return {SIGCL_OP_NAMES(SIGCL_OP_NAME)};
+#undef SIGCL_OP_NAME
 }
 
 std::vector<std::string> op_names(const std::vector<OpCase>& cases) {
@@ -42,40 +47,6 @@ double relative_max_error(const std::vector<float>& got, const std::vector<float
   double scale = floor;
   for (float r : ref) scale = std::max(scale, double(std::fabs(r)));
   return max_abs_error(got, ref) / scale;
-}
-
-std::vector<float> random_floats(std::size_t n, unsigned seed, float lo, float hi) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<float> dist(lo, hi);
-  std::vector<float> v(n);
-  for (auto& x : v) x = dist(gen);
-  return v;
-}
-
-PerfSample time_runs(cl::Context& ctx, const std::function<void()>& run, double min_total_seconds,
-                     int min_repeats) {
-  using clock = std::chrono::steady_clock;
-  run();  // warm-up: first launches compile kernels and touch memory
-  ctx.finish();
-  std::vector<double> times;
-  double total = 0;
-  while (static_cast<int>(times.size()) < min_repeats || total < min_total_seconds) {
-    const auto t0 = clock::now();
-    run();
-    ctx.finish();
-    const double s = std::chrono::duration<double>(clock::now() - t0).count();
-    times.push_back(s);
-    total += s;
-    if (times.size() >= 10000) break;
-  }
-  std::sort(times.begin(), times.end());
-  PerfSample p;
-  p.repeats = static_cast<int>(times.size());
-  p.min_seconds = times.front();
-  p.max_seconds = times.back();
-  const std::size_t n = times.size();
-  p.median_seconds = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
-  return p;
 }
 
 namespace {

@@ -1,4 +1,4 @@
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 
 #include <random>
 

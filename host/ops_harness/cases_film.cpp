@@ -1,5 +1,5 @@
 // Harness cases for film_concat / token_row: scalar references that write every row of seq.
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 #include "host/ops/film.h"
 
 namespace sigcl::ops {

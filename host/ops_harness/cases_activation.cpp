@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "host/ops/activation.h"
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {

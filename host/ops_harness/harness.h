@@ -7,7 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "host/common/random_floats.h"
+#include "host/ops_harness/op_list.h"
 #include "host/runtime/context.h"
+#include "host/runtime/timing.h"
 
 namespace sigcl::ops {
 
@@ -30,24 +33,14 @@ struct OpCase {
   double bytes = 0;  // minimal global-memory traffic per run
 };
 
-// Every case of every op, in a stable order. Each op contributes its own list (cases_*.cpp).
+// Every case of every op, in the order of op_list.h.
 std::vector<OpCase> all_cases();
-std::vector<OpCase> normalize_cases();
-// The non-GEMM model and sampler ops (cases_layernorm.cpp … cases_jmi.cpp).
-std::vector<OpCase> layernorm_cases();
-std::vector<OpCase> activation_cases();
-std::vector<OpCase> film_cases();
-std::vector<OpCase> token_row_cases();
-std::vector<OpCase> embedding_cases();
-std::vector<OpCase> gather_rows_cases();
-std::vector<OpCase> slices_cases();
-std::vector<OpCase> conv1d_cases();
-std::vector<OpCase> noise_cases();
-std::vector<OpCase> ddim_cases();
-std::vector<OpCase> handshake_cases();
-std::vector<OpCase> jmi_cases();
-std::vector<OpCase> gemm_cases();
-std::vector<OpCase> attention_cases();
+#define SIGCL_DECLARE_CASE_LIST(list) std::vector<OpCase> list##_cases();
+SIGCL_OP_CASE_LISTS(SIGCL_DECLARE_CASE_LIST)
+#undef SIGCL_DECLARE_CASE_LIST
+
+// Every op name of op_list.h, in its order.
+std::vector<std::string> listed_op_names();
 
 // Distinct op names in all_cases(), in order of first appearance.
 std::vector<std::string> op_names(const std::vector<OpCase>& cases);
@@ -57,8 +50,7 @@ double relative_max_error(const std::vector<float>& got, const std::vector<float
                           double floor = 1e-30);
 double max_abs_error(const std::vector<float>& got, const std::vector<float>& ref);
 
-// Deterministic inputs for cases: n floats uniform in [lo, hi) from `seed`.
-std::vector<float> random_floats(std::size_t n, unsigned seed, float lo = -1.0f, float hi = 1.0f);
+using sigcl::random_floats;  // host/common/random_floats.h: deterministic case inputs
 
 struct Peak {
   double gflops = 0;  // fp32 FMA throughput
@@ -71,15 +63,8 @@ Peak measure_peak(cl::Context& ctx);
 // On a shared machine it is the steadier yardstick, timed next to the op.
 double time_copy_of(cl::Context& ctx, double bytes, double min_total_seconds = 0.3);
 
-struct PerfSample {
-  double median_seconds = 0;
-  double min_seconds = 0;
-  double max_seconds = 0;
-  int repeats = 0;
-};
-// Warms up, then repeats `run` + clFinish until `min_total_seconds` have passed (at least
-// `min_repeats` times), and returns the spread of wall times per run.
-PerfSample time_runs(cl::Context& ctx, const std::function<void()>& run,
-                     double min_total_seconds = 0.3, int min_repeats = 5);
+// The timing loop has one owner, host/runtime/timing.h.
+using cl::PerfSample;
+using cl::time_runs;
 
 }  // namespace sigcl::ops

@@ -1,7 +1,7 @@
 // Harness cases for layernorm / add_layernorm: a float64 scalar reference per row.
 #include <cmath>
 
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 #include "host/ops/layernorm.h"
 
 namespace sigcl::ops {

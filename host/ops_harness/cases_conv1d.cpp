@@ -2,7 +2,7 @@
 // and over the paper's whole audio-encoder stack.
 #include <cmath>
 
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 #include "host/ops/conv1d.h"
 
 namespace sigcl::ops {

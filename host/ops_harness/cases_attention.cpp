@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "host/ops/attention.h"
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 
 namespace sigcl::ops {
 namespace {

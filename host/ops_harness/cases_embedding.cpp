@@ -1,5 +1,5 @@
 // Harness cases for embedding / gather_rows: a scalar reference row by row.
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 #include "host/ops/embedding.h"
 
 namespace sigcl::ops {

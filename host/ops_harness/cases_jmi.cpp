@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "host/ops/case_support.h"
+#include "host/ops_harness/case_support.h"
 #include "host/ops/jmi.h"
 
 namespace sigcl::ops {

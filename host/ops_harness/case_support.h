@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "host/ops/harness.h"
+#include "host/ops_harness/harness.h"
 
 namespace sigcl::ops {
 
