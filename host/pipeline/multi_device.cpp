@@ -63,6 +63,21 @@ struct MultiDevicePipeline::Worker {
   bool alive() const { return pipe != nullptr && share.error.empty(); }
 };
 
+// Every field of Request but the utterances, copied by name: `Request sub = r` would copy every
+// utterance's audio once per device.
+Request sub_request(const Request& r, const std::vector<int>& positions) {
+  Request sub;
+  sub.gestures = r.gestures;
+  sub.steps = r.steps;
+  sub.eta = r.eta;
+  sub.seed = r.seed;
+  sub.mode = r.mode;
+  sub.lambda = r.lambda;
+  sub.blend = r.blend;
+  for (int u : positions) sub.utterances.push_back(r.utterances[u]);
+  return sub;
+}
+
 bool is_device_list(const std::string& spec) {
   return spec == "all" || spec.find(',') != std::string::npos;
 }
@@ -216,9 +231,7 @@ MultiResult MultiDevicePipeline::run(const Request& r,
       std::vector<int> positions;
       for (int i : split[d]) positions.push_back(pending[i]);
       threads.emplace_back([&, d, positions] {
-        Request sub = r;
-        sub.utterances.clear();
-        for (int u : positions) sub.utterances.push_back(r.utterances[u]);  // ids kept
+        const Request sub = sub_request(r, positions);
         auto step = [&, d](int k, int t) {
           if (!progress) return;
           std::lock_guard<std::mutex> lock(mu);

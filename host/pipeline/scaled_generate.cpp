@@ -40,12 +40,8 @@ nlohmann::json device_json(const DeviceShare& s, const std::vector<int>& positio
 // The part of `prepared` that `run` made, with its result, for write_outputs.
 PreparedRequest subset(const PreparedRequest& prepared, const std::vector<int>& sel) {
   PreparedRequest sub;
-  sub.request = prepared.request;
-  sub.request.utterances.clear();
-  for (int u : sel) {
-    sub.request.utterances.push_back(prepared.request.utterances[u]);
-    sub.utterances.push_back(prepared.utterances[u]);
-  }
+  sub.request = sub_request(prepared.request, sel);
+  for (int u : sel) sub.utterances.push_back(prepared.utterances[u]);
   return sub;
 }
 
