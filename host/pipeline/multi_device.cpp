@@ -21,6 +21,10 @@ namespace {
 using clock_type = std::chrono::steady_clock;
 
 constexpr int kCalibrationRuns = 3;
+// The probe: enough window-steps that launch overheads and a loaded machine's jitter do not
+// decide the split (one window, one step took under a millisecond with the tiny model).
+constexpr int kCalibrationWindows = 4;
+constexpr int kCalibrationSteps = 2;
 
 double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
@@ -34,17 +38,18 @@ std::vector<std::string> split_commas(const std::string& spec) {
   return items;
 }
 
-// The calibration request: one window of silence, one DDIM step. Its time is the cost of one
-// window-step on the device (plus the conditioning, which also scales with windows).
+// The calibration request: kCalibrationWindows windows of silence, kCalibrationSteps DDIM steps.
+// Its time is proportional to a window-step on the device (plus the conditioning, which also
+// scales with windows).
 Request calibration_request(const model_io::Config& cfg) {
   Request r;
   Utterance u;
-  u.frames = cfg.window;
-  u.audio.assign(std::size_t(cfg.window) * cfg.samples_per_frame, 0.0f);
-  u.tokens.assign(std::size_t(cfg.window), 0);
+  u.frames = cfg.window + (kCalibrationWindows - 1) * (cfg.window - cfg.overlap);
+  u.audio.assign(std::size_t(u.frames) * cfg.samples_per_frame, 0.0f);
+  u.tokens.assign(std::size_t(u.frames), 0);
   u.name = "calibration";
   r.utterances.push_back(std::move(u));
-  r.steps = 1;
+  r.steps = kCalibrationSteps;
   r.mode = JmiMode::none;
   return r;
 }

@@ -41,7 +41,7 @@ FaultHook fault_hook_from_env();
 
 struct DeviceShare {
   cl::DeviceInfo device;
-  double calibration_seconds = 0;  // one window, one DDIM step, after a warm-up run
+  double calibration_seconds = 0;  // 4 windows, 2 DDIM steps: best of 3 after a warm-up
   double speed = 0;                // 1 / calibration_seconds; 0 for a device that failed to start
   std::vector<int> utterances;     // request positions it completed (retries included)
   std::vector<int> retried;        // of those, the ones a failed device had been given
