@@ -21,7 +21,10 @@ foreach(pair "pthread pthread" "pthread basic")
 endforeach()
 
 # MPI ranks (tests/test_scale_mpi.cpp, hidden): two ranks on this machine against one process.
-if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+# Not in the sanitizer build: OpenMPI is known to keep allocations of MPI_Init that LeakSanitizer
+# reports (not tried here), and fuzz/lsan.supp suppresses nothing outside the OpenCL stack. The
+# normal stage runs it.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE AND NOT SIGCL_SANITIZE)
   add_test(NAME mpi_generate_two_ranks COMMAND sigcl_tests "[mpi]")
   set_tests_properties(mpi_generate_two_ranks PROPERTIES
     ENVIRONMENT "SIGCL_MPIEXEC=${MPIEXEC_EXECUTABLE};SIGCL_GEMM_VARIANT=cpu")
