@@ -75,7 +75,8 @@ std::vector<cl::DeviceInfo> two_devices() {
   const auto all = cl::list_devices();
   INFO("POCL_DEVICES should expose two devices; the tests/CMakeLists.txt entries set it");
   REQUIRE(all.size() >= 2);
-  REQUIRE(std::string(std::getenv("SIGCL_GEMM_VARIANT") ? std::getenv("SIGCL_GEMM_VARIANT") : "") == "cpu");
+  REQUIRE(std::string(std::getenv("SIGCL_GEMM_VARIANT") ? std::getenv("SIGCL_GEMM_VARIANT") : "") ==
+          "cpu");
   return {all[0], all[1]};
 }
 
@@ -89,10 +90,10 @@ std::string demo_manifest(const std::string& dir, int n) {
 }
 
 test::CliResult run_generate(const std::string& manifest, const std::string& out,
-                         const std::string& extra, const std::string& env = {}) {
+                             const std::string& extra, const std::string& env = {}) {
   return test::run_cli("generate --quiet --model " + kModel + " --bank " + kDemo +
-                           "/bank --steps 2 --eta 0.5 --manifest " + manifest + " --out-dir " + out +
-                           " " + extra,
+                           "/bank --steps 2 --eta 0.5 --manifest " + manifest + " --out-dir " +
+                           out + " " + extra,
                        kGemm + " " + env);
 }
 
@@ -111,11 +112,14 @@ void check_same_outputs(const std::string& a, const std::string& b, int n) {
     }
 }
 
-nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(test::read_bytes(path)); }
+nlohmann::json read_json(const std::string& path) {
+  return nlohmann::json::parse(test::read_bytes(path));
+}
 
 }  // namespace
 
-TEST_CASE("scale: utterances split by throughput, largest first, a slow device gets less", "[scale]") {
+TEST_CASE("scale: utterances split by throughput, largest first, a slow device gets less",
+          "[scale]") {
   const std::vector<double> cost = {6, 2, 4, 6, 1, 3};
   // Equal devices: the loads end within one utterance of each other.
   const auto even = pipeline::split_by_throughput(cost, {1, 1});
@@ -177,17 +181,20 @@ TEST_CASE("scale: devices as a list, repeats and empty items are refused", "[sca
   test::check_input_error([&] { pipeline::select_devices(all, "0,"); }, {"0,", "empty item"});
 }
 
-TEST_CASE("scale: --shard runs write what a whole run writes, --resume skips complete outputs only", "[scale][cli]") {
+TEST_CASE("scale: --shard runs write what a whole run writes, --resume skips complete outputs only",
+          "[scale][cli]") {
   const std::string dir = test::temp_dir();
   const std::string manifest = demo_manifest(dir, 5);
   const auto whole = run_generate(manifest, dir + "/whole", "");
   INFO(whole.output);
   REQUIRE(whole.exit_code == 0);
   for (int k = 0; k < 2; ++k) {
-    const auto part = run_generate(manifest, dir + "/sharded/new", "--shard " + std::to_string(k) + "/2");
+    const auto part =
+        run_generate(manifest, dir + "/sharded/new", "--shard " + std::to_string(k) + "/2");
     INFO(part.output);
     REQUIRE(part.exit_code == 0);
-    const auto summary = read_json(dir + "/sharded/new/run_summary.shard-" + std::to_string(k) + "-of-2.json");
+    const auto summary =
+        read_json(dir + "/sharded/new/run_summary.shard-" + std::to_string(k) + "-of-2.json");
     CHECK(summary["utterances_total"] == (k == 0 ? 3 : 2));
     CHECK(summary["missing"].empty());
   }
@@ -213,8 +220,9 @@ TEST_CASE("scale: --shard runs write what a whole run writes, --resume skips com
   }
   check_same_outputs(dir + "/whole", r, 5);
   // An utterance named like the run summary is refused before any work.
-  std::ofstream(dir + "/clash.jsonl") << "{\"audio\": \"" << kDemo << "/speech.wav\", \"words\": \""
-                                      << kDemo << "/speech.TextGrid\", \"name\": \"run_summary\"}\n";
+  std::ofstream(dir + "/clash.jsonl")
+      << "{\"audio\": \"" << kDemo << "/speech.wav\", \"words\": \"" << kDemo
+      << "/speech.TextGrid\", \"name\": \"run_summary\"}\n";
   const auto clash = run_generate(dir + "/clash.jsonl", dir + "/clash", "--resume");
   CHECK(clash.exit_code == 2);
   CHECK_THAT(clash.output, Catch::Contains("run summary"));
@@ -249,16 +257,23 @@ TEST_CASE("multi-device: each utterance is what its device gives for it alone", 
   }
 }
 
-TEST_CASE("multi-device: a device failing mid-request hands its utterances to the other", "[.multi_device]") {
+TEST_CASE("multi-device: a device failing mid-request hands its utterances to the other",
+          "[.multi_device]") {
   const auto devices = two_devices();
   const pipeline::Request r = scale_request();
   std::vector<std::vector<float>> reference;
-  for (std::size_t u = 0; u < r.utterances.size(); ++u) reference.push_back(alone(devices[0], r, int(u)));
+  for (std::size_t u = 0; u < r.utterances.size(); ++u)
+    reference.push_back(alone(devices[0], r, int(u)));
   for (const char* stage : {"run", "build"}) {
     INFO("device 1 fails at " << stage);
-    const pipeline::MultiDevicePipeline multi(devices, tiny(), [stage](int d, const std::string& s) {
-      if (d == 1 && s == stage) throw cl::ClError(CL_MEM_OBJECT_ALLOCATION_FAILURE, "test: device lost");
-    });
+    // Equal speeds, not a calibration under load: device 1 surely gets work at "run".
+    const pipeline::MultiDevicePipeline multi(
+        devices, tiny(),
+        [stage](int d, const std::string& s) {
+          if (d == 1 && s == stage)
+            throw cl::ClError(CL_MEM_OBJECT_ALLOCATION_FAILURE, "test: device lost");
+        },
+        {1.0, 1.0});
     const auto result = multi.run(r);
     CHECK(result.failed.empty());
     CHECK_THAT(result.devices[1].error, Catch::Contains("device lost"));
@@ -278,10 +293,12 @@ TEST_CASE("multi-device: a device failing mid-request hands its utterances to th
   const auto result = broken.run(r);
   CHECK(result.runs.empty());
   REQUIRE(result.failed.size() == r.utterances.size());
-  CHECK_THAT(result.failed[0], Catch::Contains("utterance 0 (u0)") && Catch::Contains("device lost"));
+  CHECK_THAT(result.failed[0],
+             Catch::Contains("utterance 0 (u0)") && Catch::Contains("device lost"));
 }
 
-TEST_CASE("multi-device: generate --device all writes the single-device bytes and each share", "[.multi_device][cli]") {
+TEST_CASE("multi-device: generate --device all writes the single-device bytes and each share",
+          "[.multi_device][cli]") {
   two_devices();
   const std::string dir = test::temp_dir();
   const std::string manifest = demo_manifest(dir, 6);
@@ -309,12 +326,18 @@ TEST_CASE("multi-device: generate --device all writes the single-device bytes an
     CHECK(test::read_bytes(dir + "/both/" + name) ==
           test::read_bytes(dir + "/single" + std::to_string(e["device"].get<int>()) + "/" + name));
   }
-  // Device 1 lost at run: its utterances are made by device 0, the summary says so.
-  const auto lost = run_generate(manifest, dir + "/lost", "--device 0,1", "SIGCL_FAULT_DEVICE=1:run");
+  // Device 1 lost at run: its utterances are made by device 0, the summary says so. (With a
+  // calibration under load device 1 may get no work at all and so never fail: then it has none.)
+  const auto lost =
+      run_generate(manifest, dir + "/lost", "--device 0,1", "SIGCL_FAULT_DEVICE=1:run");
   INFO(lost.output);
   REQUIRE(lost.exit_code == 0);
   check_same_outputs(dir + "/single0", dir + "/lost", 6);
   const auto ls = read_json(dir + "/lost/run_summary.json");
-  CHECK_THAT(ls["processes"][0]["devices"][1]["error"].get<std::string>(), Catch::Contains("injected fault"));
+  const auto& lost_device = ls["processes"][0]["devices"][1];
+  if (lost_device.contains("error"))
+    CHECK_THAT(lost_device["error"].get<std::string>(), Catch::Contains("injected fault"));
+  CHECK(lost_device["utterances"].empty());
+  CHECK(ls["processes"][0]["devices"][0]["utterances"].size() == 6);
   CHECK(ls["missing"].empty());
 }

@@ -30,8 +30,10 @@ std::string mpirun() {
   const char* exe = std::getenv("SIGCL_MPIEXEC");
   INFO("SIGCL_MPIEXEC names mpirun; tests/CMakeLists.txt sets it");
   REQUIRE(exe != nullptr);
-  return std::string("env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                     "SIGCL_GEMM_VARIANT=cpu ") + exe + " --oversubscribe";
+  return std::string(
+             "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+             "SIGCL_GEMM_VARIANT=cpu ") +
+         exe + " --oversubscribe";
 }
 
 void check_same(const std::string& a, const std::string& b, const std::vector<int>& which) {
@@ -46,7 +48,9 @@ void check_same(const std::string& a, const std::string& b, const std::vector<in
 
 }  // namespace
 
-TEST_CASE("mpi: two ranks write the single-process bytes, one summary, and name a dead rank's utterances", "[.mpi]") {
+TEST_CASE(
+    "mpi: two ranks write the single-process bytes, one summary, and name a dead rank's utterances",
+    "[.mpi]") {
   const std::string dir = test::temp_dir();
   {
     std::ofstream m(dir + "/list.jsonl");
@@ -55,7 +59,8 @@ TEST_CASE("mpi: two ranks write the single-process bytes, one summary, and name 
         << "/speech.TextGrid\", \"name\": \"u" << i << "\", \"bvh\": true}\n";
   }
   const std::string manifest = dir + "/list.jsonl";
-  const auto single = test::run_command("env SIGCL_GEMM_VARIANT=cpu " + generate_args(manifest, dir + "/single"));
+  const auto single =
+      test::run_command("env SIGCL_GEMM_VARIANT=cpu " + generate_args(manifest, dir + "/single"));
   INFO(single.output);
   REQUIRE(single.exit_code == 0);
 
@@ -84,10 +89,12 @@ TEST_CASE("mpi: two ranks write the single-process bytes, one summary, and name 
   CHECK_FALSE(fs::exists(broken + "/u1.npz"));
   const auto partial = nlohmann::json::parse(test::read_bytes(broken + "/run_summary.json"));
   CHECK(partial["missing"] == nlohmann::json{broken + "/u1.npz", broken + "/u3.npz"});
-  CHECK_THAT(partial["processes"][1]["error"].get<std::string>(), Catch::Contains("injected fault"));
+  CHECK_THAT(partial["processes"][1]["error"].get<std::string>(),
+             Catch::Contains("injected fault"));
 
   // --resume: only the missing ones are made, with the same bytes.
-  const auto resumed = test::run_command(mpirun() + " -np 2 " + generate_args(manifest, broken) + " --resume");
+  const auto resumed =
+      test::run_command(mpirun() + " -np 2 " + generate_args(manifest, broken) + " --resume");
   INFO(resumed.output);
   REQUIRE(resumed.exit_code == 0);
   const auto after = nlohmann::json::parse(test::read_bytes(broken + "/run_summary.json"));

@@ -26,8 +26,8 @@ void run_generate_scaled(const ScaledGenerate& g,
     throw InputError("--shard: the MPI ranks already split the manifest; give one or the other");
   scaled.shard = !g.shard.empty() ? pipeline::parse_shard(g.shard)
                                   : pipeline::Shard{world.rank(), world.size()};
-  const std::string summary = pipeline::run_summary_path(
-      g.out_dir, g.shard.empty() ? pipeline::Shard{} : scaled.shard);
+  const std::string summary =
+      pipeline::run_summary_path(g.out_dir, g.shard.empty() ? pipeline::Shard{} : scaled.shard);
   for (const auto& f : files)
     if (pipeline::summary_path(f.out) == summary)
       throw InputError(f.where + ": its summary would overwrite the run summary " + summary);
@@ -66,8 +66,8 @@ void run_generate_scaled(const ScaledGenerate& g,
     combined["missing"] = missing;
     combined["utterances_total"] = kept.size();
   }
-  io::write_file_atomic(summary, combined.dump(2, ' ', false,
-                                               nlohmann::json::error_handler_t::replace) + "\n");
+  io::write_file_atomic(
+      summary, combined.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   const auto& missing = combined["missing"];
   std::printf("%d written, %d skipped, %zu missing of %zu; run summary %s\n",
               combined["written"].get<int>(), combined["skipped"].get<int>(), missing.size(),

@@ -19,6 +19,7 @@ bool scaled_requested(const std::string& device, const std::string& shard, bool 
 
 // Runs this process's part, writes its outputs; rank 0 (or the only process) writes the run
 // summary. Throws RuntimeError after the summary when any utterance of the run is missing.
-void run_generate_scaled(const ScaledGenerate& g, const std::vector<pipeline::UtteranceFiles>& files);
+void run_generate_scaled(const ScaledGenerate& g,
+                         const std::vector<pipeline::UtteranceFiles>& files);
 
 }  // namespace sigcl::cli

@@ -62,8 +62,9 @@ MpiWorld::MpiWorld() {
   // Started by mpirun but built without MPI: every rank would redo the whole manifest.
   if (launched_by_mpi() && std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr &&
       std::string(std::getenv("OMPI_COMM_WORLD_SIZE")) != "1")
-    throw InputError("sigcl was built without MPI (no SIGCL_HAVE_MPI): under mpirun every rank "
-                     "would run the whole manifest; use --shard K/N or rebuild with MPI");
+    throw InputError(
+        "sigcl was built without MPI (no SIGCL_HAVE_MPI): under mpirun every rank "
+        "would run the whole manifest; use --shard K/N or rebuild with MPI");
 }
 
 MpiWorld::~MpiWorld() = default;

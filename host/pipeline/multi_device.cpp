@@ -142,45 +142,61 @@ FaultHook fault_hook_from_env() {
     throw InputError("SIGCL_FAULT_DEVICE '" + spec + "': expected K:build or K:run");
   return [device, stage](int d, const std::string& s) {
     if (d == device && s == stage)
-      throw cl::ClError(CL_MEM_OBJECT_ALLOCATION_FAILURE,
-                        "device " + std::to_string(d) + ": injected fault at " + s +
-                            " (SIGCL_FAULT_DEVICE)");
+      throw cl::ClError(
+          CL_MEM_OBJECT_ALLOCATION_FAILURE,
+          "device " + std::to_string(d) + ": injected fault at " + s + " (SIGCL_FAULT_DEVICE)");
   };
 }
 
 MultiDevicePipeline::MultiDevicePipeline(const std::vector<cl::DeviceInfo>& devices,
-                                         const model_io::Model& model, FaultHook fault)
+                                         const model_io::Model& model, FaultHook fault,
+                                         const std::vector<double>& speeds)
     : fault_(std::move(fault)) {
   if (devices.empty()) throw InputError("--device: no device selected");
+  if (!speeds.empty() && speeds.size() != devices.size())
+    throw InputError("multi-device: " + std::to_string(speeds.size()) + " speeds for " +
+                     std::to_string(devices.size()) + " devices");
+  for (double v : speeds)
+    if (!(v > 0)) throw InputError("multi-device: speeds must be > 0");
   std::exception_ptr first_error;
-  for (std::size_t d = 0; d < devices.size(); ++d) {
-    auto w = std::make_unique<Worker>();
-    w->share.device = devices[d];
+  // A device that throws here is kept with its error and gets no work.
+  const auto guard = [&](std::size_t d, const std::function<void(Worker&)>& step) {
+    Worker& w = *workers_[d];
+    if (!w.share.error.empty()) return;
     try {
-      if (fault_) fault_(static_cast<int>(d), "build");
-      w->ctx = std::make_unique<cl::Context>(devices[d]);
-      w->pipe = std::make_unique<Pipeline>(*w->ctx, model);
-      const Request probe = calibration_request(w->pipe->config());
-      w->pipe->run(probe);  // builds the kernels; not timed
-      // The fastest of a few runs: a loaded machine only ever adds time.
-      w->share.calibration_seconds = 0;
-      for (int i = 0; i < kCalibrationRuns; ++i) {
-        const auto t0 = clock_type::now();
-        w->pipe->run(probe);
-        const double t = seconds_since(t0);
-        if (i == 0 || t < w->share.calibration_seconds) w->share.calibration_seconds = t;
-      }
-      w->share.speed = 1.0 / std::max(w->share.calibration_seconds, 1e-9);
+      step(w);
     } catch (const InputError&) {
       throw;  // the model does not fit the pipeline: no device will do better
     } catch (const std::exception& e) {
       if (d == 0) first_error = std::current_exception();
-      w->share.error = cl::describe_failure(e).line;
-      w->pipe.reset();
-      w->ctx.reset();
+      w.share.error = cl::describe_failure(e).line;
+      w.pipe.reset();
+      w.ctx.reset();
     }
-    workers_.push_back(std::move(w));
+  };
+  for (std::size_t d = 0; d < devices.size(); ++d) {
+    workers_.push_back(std::make_unique<Worker>());
+    workers_.back()->share.device = devices[d];
+    guard(d, [&](Worker& w) {
+      if (fault_) fault_(static_cast<int>(d), "build");
+      w.ctx = std::make_unique<cl::Context>(devices[d]);
+      w.pipe = std::make_unique<Pipeline>(*w.ctx, model);
+      w.pipe->run(calibration_request(w.pipe->config()));  // builds the kernels; not timed
+    });
   }
+  // The fastest of a few runs, the devices taking turns: a loaded machine only ever adds time,
+  // and load that comes and goes then touches every device alike.
+  for (std::size_t d = 0; d < speeds.size(); ++d) workers_[d]->share.speed = speeds[d];
+  for (int i = 0; speeds.empty() && i < kCalibrationRuns; ++i)
+    for (std::size_t d = 0; d < devices.size(); ++d)
+      guard(d, [&](Worker& w) {
+        const Request probe = calibration_request(w.pipe->config());
+        const auto t0 = clock_type::now();
+        w.pipe->run(probe);
+        const double t = seconds_since(t0);
+        if (i == 0 || t < w.share.calibration_seconds) w.share.calibration_seconds = t;
+        w.share.speed = 1.0 / std::max(w.share.calibration_seconds, 1e-9);
+      });
   bool any = false;
   for (const auto& w : workers_) any |= w->alive();
   if (!any) {
@@ -209,7 +225,8 @@ MultiResult MultiDevicePipeline::run(const Request& r,
   std::vector<double> cost(n);
   for (int u = 0; u < n; ++u)
     cost[u] = double(sampler::windows_for(r.utterances[u].frames, any->config().window,
-                                          any->config().overlap)) * r.steps;
+                                          any->config().overlap)) *
+              r.steps;
 
   std::mutex mu;  // guards progress sums and `out`
   std::vector<int> done(D, 0), total(D, 0);

@@ -46,8 +46,8 @@ struct DeviceShare {
   std::vector<int> utterances;     // request positions it completed (retries included)
   std::vector<int> retried;        // of those, the ones a failed device had been given
   int frames = 0, windows = 0;
-  double run_seconds = 0;          // wall time of its Pipeline::run calls
-  std::string error;               // why it stopped ("" if it did not fail)
+  double run_seconds = 0;  // wall time of its Pipeline::run calls
+  std::string error;       // why it stopped ("" if it did not fail)
 };
 
 // One completed Pipeline::run of one device: `result.utterances[i]` is request position
@@ -60,7 +60,7 @@ struct DeviceRun {
 
 struct MultiResult {
   std::vector<DeviceRun> runs;
-  std::vector<int> device_of;       // per request position: the device that made it, or -1
+  std::vector<int> device_of;  // per request position: the device that made it, or -1
   std::vector<DeviceShare> devices;
   std::vector<std::string> failed;  // "utterance 3 (a.wav): why", for each one not made
   double wall_seconds = 0;
@@ -68,18 +68,19 @@ struct MultiResult {
 
 class MultiDevicePipeline {
  public:
-  // Builds a context and Pipeline per device and calibrates each, one after another (the GEMM
-  // tuning cache is process-wide and the timings should not share the machine). A device that
-  // fails here is kept with its error and gets no work; if every device fails, the first
-  // device's error is rethrown.
+  // Builds a context and Pipeline per device, one after another (the GEMM tuning cache is one
+  // object per process), then calibrates them taking turns, one run at a time (timings should
+  // not share the machine). A device that fails here is kept with its error and gets no work;
+  // if every device fails, the first device's error is rethrown.
+  // `speeds`, when given (one per device, > 0), replaces the calibration: relative speeds the
+  // caller knows (an earlier run's summary), or fixed ones for a deterministic split in tests.
   MultiDevicePipeline(const std::vector<cl::DeviceInfo>& devices, const model_io::Model& model,
-                      FaultHook fault = {});
+                      FaultHook fault = {}, const std::vector<double>& speeds = {});
   ~MultiDevicePipeline();
 
   // Request-level errors (validation, an utterance too big for every device) throw as
   // Pipeline::run does; device failures do not throw: see MultiResult::failed.
-  MultiResult run(const Request& request,
-                  const std::function<void(int, int)>& progress = {}) const;
+  MultiResult run(const Request& request, const std::function<void(int, int)>& progress = {}) const;
 
   int device_count() const { return static_cast<int>(workers_.size()); }
 

@@ -62,8 +62,11 @@ nlohmann::json failed_report(const std::vector<UtteranceFiles>& manifest, const 
     e["error"] = error;
     utterances.push_back(e);
   }
-  return {{"shard", shard.text()}, {"host", host_name()}, {"error", error},
-          {"devices", nlohmann::json::array()}, {"utterances", utterances}};
+  return {{"shard", shard.text()},
+          {"host", host_name()},
+          {"error", error},
+          {"devices", nlohmann::json::array()},
+          {"utterances", utterances}};
 }
 
 nlohmann::json generate_scaled(const model_io::Model& model,

@@ -19,7 +19,7 @@ struct ScaledOptions {
   std::string device_spec;  // one spec, a list "0,1", or "all"
   Shard shard;
   bool resume = false;
-  FaultHook fault;          // tests only (fault_hook_from_env)
+  FaultHook fault;  // tests only (fault_hook_from_env)
 };
 
 // This process's report: {"shard", "devices": [...], "utterances": [{"position", "out",

@@ -29,8 +29,8 @@ Shard parse_shard(const std::string& spec, const std::string& origin) {
   if (slash == std::string::npos || !parse_int(spec.substr(0, slash), &s.index) ||
       !parse_int(spec.substr(slash + 1), &s.count) || s.count < 1 || s.count > kMaxShards ||
       s.index >= s.count)
-    throw InputError(origin + " '" + spec + "': expected K/N with 0 <= K < N <= " +
-                     std::to_string(kMaxShards));
+    throw InputError(origin + " '" + spec +
+                     "': expected K/N with 0 <= K < N <= " + std::to_string(kMaxShards));
   return s;
 }
 
@@ -72,12 +72,11 @@ bool outputs_complete(const UtteranceFiles& f, const RunInfo& info, std::uint32_
   const auto same = [&](const char* key, const nlohmann::json& want) {
     return s.contains(key) && s[key] == want;
   };
-  const bool settings = same("model", info.model_path) && same("audio", f.audio) &&
-                        same("words", f.words) && same("steps", o.steps) && same("eta", o.eta) &&
-                        same("seed", o.seed) && same("utterance_id", utterance_id) &&
-                        same("jmi_mode", sampler::jmi_mode_name(o.mode)) &&
-                        same("lambda", std::round(double(o.lambda) * 1e6) / 1e6) &&
-                        same("blend", o.blend);
+  const bool settings =
+      same("model", info.model_path) && same("audio", f.audio) && same("words", f.words) &&
+      same("steps", o.steps) && same("eta", o.eta) && same("seed", o.seed) &&
+      same("utterance_id", utterance_id) && same("jmi_mode", sampler::jmi_mode_name(o.mode)) &&
+      same("lambda", std::round(double(o.lambda) * 1e6) / 1e6) && same("blend", o.blend);
   if (!settings || !s.contains("outputs") || !s["outputs"].is_object()) return false;
   const nlohmann::json want_outputs = {{"npz", f.out}, {"bvh", f.bvh}};
   if (s["outputs"] != want_outputs) return false;
