@@ -40,12 +40,8 @@ nlohmann::json device_json(const DeviceShare& s, const std::vector<int>& positio
 // The part of `prepared` that `run` made, with its result, for write_outputs.
 PreparedRequest subset(const PreparedRequest& prepared, const std::vector<int>& sel) {
   PreparedRequest sub;
-  sub.request = prepared.request;
-  sub.request.utterances.clear();
-  for (int u : sel) {
-    sub.request.utterances.push_back(prepared.request.utterances[u]);
-    sub.utterances.push_back(prepared.utterances[u]);
-  }
+  sub.request = sub_request(prepared.request, sel);
+  for (int u : sel) sub.utterances.push_back(prepared.utterances[u]);
   return sub;
 }
 
@@ -66,8 +62,11 @@ nlohmann::json failed_report(const std::vector<UtteranceFiles>& manifest, const 
     e["error"] = error;
     utterances.push_back(e);
   }
-  return {{"shard", shard.text()}, {"host", host_name()}, {"error", error},
-          {"devices", nlohmann::json::array()}, {"utterances", utterances}};
+  return {{"shard", shard.text()},
+          {"host", host_name()},
+          {"error", error},
+          {"devices", nlohmann::json::array()},
+          {"utterances", utterances}};
 }
 
 nlohmann::json generate_scaled(const model_io::Model& model,
