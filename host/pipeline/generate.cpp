@@ -136,12 +136,14 @@ PreparedRequest prepare_request(const model_io::Model& model,
     const UtteranceFiles& f = files[u];
     PreparedUtterance pu;
     pu.files = f;
-    const io::Audio audio = io::load_audio(f.audio, cfg.audio_sample_rate);
+    const io::Audio audio = f.audio_bytes
+                                ? io::decode_audio(*f.audio_bytes, f.audio, cfg.audio_sample_rate)
+                                : io::load_audio(f.audio, cfg.audio_sample_rate);
     if (audio.samples.empty()) throw InputError(f.audio + ": the audio holds no samples");
     pu.audio_seconds = double(audio.samples.size()) / cfg.audio_sample_rate;
     pu.source_rate = audio.source_rate;
     pu.source_channels = audio.source_channels;
-    pu.words = io::load_words(f.words);
+    pu.words = f.words_bytes ? io::parse_words(*f.words_bytes, f.words) : io::load_words(f.words);
     check_words_fit_audio(pu.words, pu.audio_seconds, f.words);
 
     Utterance ut;
@@ -150,7 +152,10 @@ PreparedRequest prepare_request(const model_io::Model& model,
     ut.audio = audio.samples;
     for (auto t : io::frame_tokens(pu.words, vocab, ut.frames, cfg.fps))
       ut.tokens.push_back(static_cast<std::int32_t>(t));
-    if (!f.global_embedding.empty())
+    if (f.global_embedding_bytes)
+      ut.global_embedding =
+          io::parse_global_embedding(*f.global_embedding_bytes, f.global_embedding, cfg.d_global);
+    else if (!f.global_embedding.empty())
       ut.global_embedding = io::load_global_embedding(f.global_embedding, cfg.d_global);
     ut.id = f.utterance_id.value_or(static_cast<std::uint32_t>(u));
     ut.name = f.audio;
@@ -159,7 +164,9 @@ PreparedRequest prepare_request(const model_io::Model& model,
     if (!f.tags.empty() && !f.tagged_transcript.empty())
       throw InputError(f.where + ": give tags as JSON or as a tagged transcript, not both");
     if (!f.tags.empty())
-      tags = io::parse_tags_json(io::read_input_file(f.tags, io::kMaxJsonBytes), f.tags, pu.words.size());
+      tags = io::parse_tags_json(
+          f.tags_bytes ? *f.tags_bytes : io::read_input_file(f.tags, io::kMaxJsonBytes), f.tags,
+          pu.words.size());
     if (!f.tagged_transcript.empty())
       tags = io::parse_tagged_transcript(io::read_input_file(f.tagged_transcript, io::kMaxTextBytes),
                                          f.tagged_transcript, pu.words);
@@ -194,6 +201,66 @@ PreparedRequest prepare_request(const model_io::Model& model,
   return prepared;
 }
 
+std::string summary_json(const PreparedRequest& prepared, const Result& result, std::size_t u,
+                         const RunInfo& info) {
+  const auto& pu = prepared.utterances[u];
+  const auto& out = result.utterances[u];
+  const int L = prepared.request.utterances[u].frames;
+  nlohmann::json gestures = nlohmann::json::array();
+  for (std::size_t i = 0; i < pu.injected.size(); ++i) {
+    const auto& inj = pu.injected[i];
+    nlohmann::json g = {{"gesture_id", inj.gesture_id},
+                        {"gesture_name", inj.gesture_name},
+                        {"tag", inj.tag_where},
+                        {"active_joints", inj.active_joints},
+                        {"manual_mask", inj.manual_mask},
+                        {"centre_seconds", 0.5 * (inj.start + inj.end)}};
+    if (inj.word_index) {
+      g["word_index"] = *inj.word_index;
+      g["word"] = inj.word;
+    }
+    for (const auto& pl : out.placements) {
+      if (pl.tag.id != static_cast<int>(i)) continue;
+      g["frames"] = {pl.begin, pl.end};
+      g["clip_start_frame"] = pl.s_star;
+      g["applied"] = !pl.empty() && info.options.mode != JmiMode::none;
+      break;
+    }
+    gestures.push_back(g);
+  }
+  const auto& t = result.timings;
+  const nlohmann::json summary = {
+      {"model", info.model_path},
+      {"untrained", info.untrained},
+      {"device", info.device},
+      {"audio", pu.files.audio},
+      {"words", pu.files.words},
+      {"audio_seconds", pu.audio_seconds},
+      {"frames", L},
+      {"fps", motion::kFps},
+      {"steps", info.options.steps},
+      {"eta", info.options.eta},
+      {"seed", info.options.seed},
+      {"utterance_id", prepared.request.utterances[u].id},
+      {"jmi_mode", sampler::jmi_mode_name(info.options.mode)},
+      {"lambda", std::round(double(info.options.lambda) * 1e6) / 1e6},
+      {"blend", info.options.blend},
+      {"windows", result.plan.window_count[u]},
+      {"batch_windows", result.windows_count},
+      {"device_batches", result.device_batches},
+      {"device_memory_bytes", result.device_peak_bytes},
+      {"timings_seconds",
+       {{"prepare", t.prepare_seconds},
+        {"condition", t.condition_seconds},
+        {"sample", t.sample_seconds},
+        {"readback", t.readback_seconds},
+        {"total", t.total()}}},
+      {"outputs", {{"npz", pu.files.out}, {"bvh", pu.files.bvh}}},
+      {"gestures", gestures}};
+  // Paths and words come from the user as bytes: invalid UTF-8 is replaced, not fatal.
+  return summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Result& result,
                                        const motion::RestSkeleton& skeleton, const RunInfo& info) {
   // Every file of every utterance is staged first and renamed into place together: a failure
@@ -207,60 +274,7 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
     files.add(pu.files.out, io::beat2_npz(track).to_bytes());
     if (!pu.files.bvh.empty()) files.add(pu.files.bvh, io::format_bvh(skeleton, track, motion::kFps));
 
-    nlohmann::json gestures = nlohmann::json::array();
-    for (std::size_t i = 0; i < pu.injected.size(); ++i) {
-      const auto& inj = pu.injected[i];
-      nlohmann::json g = {{"gesture_id", inj.gesture_id},
-                          {"gesture_name", inj.gesture_name},
-                          {"tag", inj.tag_where},
-                          {"active_joints", inj.active_joints},
-                          {"manual_mask", inj.manual_mask},
-                          {"centre_seconds", 0.5 * (inj.start + inj.end)}};
-      if (inj.word_index) {
-        g["word_index"] = *inj.word_index;
-        g["word"] = inj.word;
-      }
-      for (const auto& pl : out.placements) {
-        if (pl.tag.id != static_cast<int>(i)) continue;
-        g["frames"] = {pl.begin, pl.end};
-        g["clip_start_frame"] = pl.s_star;
-        g["applied"] = !pl.empty() && info.options.mode != JmiMode::none;
-        break;
-      }
-      gestures.push_back(g);
-    }
-    const auto& t = result.timings;
-    const nlohmann::json summary = {
-        {"model", info.model_path},
-        {"untrained", info.untrained},
-        {"device", info.device},
-        {"audio", pu.files.audio},
-        {"words", pu.files.words},
-        {"audio_seconds", pu.audio_seconds},
-        {"frames", L},
-        {"fps", motion::kFps},
-        {"steps", info.options.steps},
-        {"eta", info.options.eta},
-        {"seed", info.options.seed},
-        {"utterance_id", prepared.request.utterances[u].id},
-        {"jmi_mode", sampler::jmi_mode_name(info.options.mode)},
-        {"lambda", std::round(double(info.options.lambda) * 1e6) / 1e6},
-        {"blend", info.options.blend},
-        {"windows", result.plan.window_count[u]},
-        {"batch_windows", result.windows_count},
-        {"device_batches", result.device_batches},
-        {"device_memory_bytes", result.device_peak_bytes},
-        {"timings_seconds",
-         {{"prepare", t.prepare_seconds},
-          {"condition", t.condition_seconds},
-          {"sample", t.sample_seconds},
-          {"readback", t.readback_seconds},
-          {"total", t.total()}}},
-        {"outputs", {{"npz", pu.files.out}, {"bvh", pu.files.bvh}}},
-        {"gestures", gestures}};
-    // Paths and words come from the user as bytes: invalid UTF-8 is replaced, not fatal.
-    files.add(summary_path(pu.files.out),
-              summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    files.add(summary_path(pu.files.out), summary_json(prepared, result, u, info));
   }
   files.commit();
   return files.paths();

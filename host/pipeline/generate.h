@@ -25,6 +25,9 @@ struct UtteranceFiles {
   std::string bvh;                // optional
   std::optional<std::uint32_t> utterance_id;  // noise key word (default: its position)
   std::string where;              // "manifest.jsonl: line 3", for messages
+  // A file's contents handed over in memory (the library API): read instead of the file, the
+  // path above still names it in messages. Same parsers and checks as a file.
+  std::optional<std::string> audio_bytes, words_bytes, tags_bytes, global_embedding_bytes;
 };
 
 struct GenerateOptions {
@@ -75,6 +78,10 @@ struct RunInfo {
   bool untrained = true;
   GenerateOptions options;
 };
+
+// Utterance `u`'s JSON summary (what OUT.json holds).
+std::string summary_json(const PreparedRequest& prepared, const Result& result, std::size_t u,
+                         const RunInfo& info);
 
 // Writes each utterance's .npz (+ .bvh) and the JSON summary beside the .npz
 // (OUT.npz → OUT.json). Returns the paths written, in order.
