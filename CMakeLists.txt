@@ -90,3 +90,11 @@ target_sources(sigcl_engine PRIVATE ${SIGCL_BENCH_SOURCES})
 # Fuzz harnesses: libFuzzer binaries with SIGCL_FUZZ, and (with the tests) the replay of the
 # committed corpus and regression inputs as ctests.
 add_subdirectory(fuzz)
+# The installed API: libsigcl + include/sigcl/sigcl.h (api/), `cmake --install` with a CMake
+# package and sigcl.pc (cmake/Install.cmake), and the Python module that `pip install .` builds.
+add_subdirectory(api)
+include(cmake/Install.cmake)
+option(SIGCL_BUILD_PYTHON "Build the Python module sigcl (pip install . turns it on)" OFF)
+if(SIGCL_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
