@@ -6,7 +6,9 @@
 #   sanitize  the same suite built with ASan + UBSan (build-asan, -fno-sanitize-recover=all),
 #             LeakSanitizer on, suppressions only for PoCL/LLVM/ocl-icd (fuzz/lsan.supp);
 #   fuzz      the libFuzzer harnesses (build-fuzz, clang-14) and fuzz/run.sh: every target on its
-#             committed corpus for SIGCL_FUZZ_SECONDS (default 30) seconds.
+#             committed corpus for SIGCL_FUZZ_SECONDS (default 30) seconds;
+#   python    `pip install .` into a fresh venv (build-python, scikit-build-core), then the pytest
+#             suite python/tests (the module against the CLI of the normal build).
 # Every stage runs even when an earlier one failed; the exit code is 1 if any did.
 # SIGCL_TEST_STAGES="normal sanitize" runs some of them.
 set -euo pipefail
@@ -38,12 +40,31 @@ fuzz() {
   "$root/fuzz/run.sh" "${SIGCL_FUZZ_SECONDS:-30}"
 }
 
+python() {
+  "$root/tools/build.sh"  # the CLI the tests compare the module with
+  local venv
+  venv="$(mktemp -d "${TMPDIR:-/tmp}/sigcl-python.XXXXXX")"
+  trap 'rm -rf "$venv"' EXIT  # the stage is a subshell of its own
+  /usr/bin/python3 -m venv --system-site-packages "$venv"
+  # With ccache, the engine's objects are the normal build's: same compiler name (pip's build
+  # would otherwise pick x86_64-linux-gnu-g++, another ccache key), same flags.
+  if [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v ccache >/dev/null; then
+    export CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache
+  fi
+  export CC="${CC:-cc}" CXX="${CXX:-c++}"
+  CMAKE_BUILD_PARALLEL_LEVEL="$jobs" "$venv/bin/pip" install --disable-pip-version-check "$root"
+  # From the venv's folder, so `import sigcl` is the installed package; pytest's exit code 5
+  # (no tests collected) fails the stage like any other.
+  (cd "$venv" && SIGCL_CLI="$root/build/sigcl" "$venv/bin/python" -m pytest -p no:cacheprovider \
+    "$root/python/tests")
+}
+
 "$root/tools/install-deps.sh"
 "$root/tools/venv.sh"  # ONNX Runtime, for the tests that check sigcl against it (both suites)
 failed=()
 start=$SECONDS
-for stage in ${SIGCL_TEST_STAGES:-normal sanitize fuzz}; do
-  case "$stage" in normal|sanitize|fuzz) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
+for stage in ${SIGCL_TEST_STAGES:-normal sanitize fuzz python}; do
+  case "$stage" in normal|sanitize|fuzz|python) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
   t0=$SECONDS
   echo "== tools/test.sh: $stage"
   # A subshell with errexit ends the stage at its first failing command, not the script (an

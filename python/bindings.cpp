@@ -1,0 +1,204 @@
+// sigcl._sigcl: include/sigcl/sigcl.h for Python (pybind11), numpy in and out. The keyword API
+// (python/sigcl/__init__.py) turns paths, word tuples and tag lists into UtteranceInput; every
+// default comes from sigcl::Settings() (the engine's), never from Python.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "sigcl/sigcl.h"
+
+namespace py = pybind11;
+
+namespace {
+
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// Python exception classes per Error::Kind; created in PYBIND11_MODULE.
+PyObject* g_kernel_build_error = nullptr;
+PyObject* g_sigcl_error = nullptr;
+
+py::array_t<float> matrix(const std::vector<float>& v, std::size_t rows, std::size_t cols) {
+  py::array_t<float> a({rows, cols});
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+std::vector<float> values(const FloatArray& a) { return {a.data(), a.data() + a.size()}; }
+
+py::dict motion_dict(const sigcl::Motion& m) {
+  const auto L = static_cast<std::size_t>(m.frames), C = static_cast<std::size_t>(m.channels);
+  py::dict d;
+  d["poses"] = matrix(m.poses, L, m.poses.size() / std::max<std::size_t>(L, 1));
+  d["trans"] = matrix(m.trans, L, 3);
+  d["features"] = matrix(m.features, L, C);
+  d["normalized"] = matrix(m.normalized, L, C);
+  d["summary"] = py::module_::import("json").attr("loads")(m.summary_json);
+  return d;
+}
+
+sigcl::Motion motion_from(const py::dict& d) {
+  if (!d.contains("features"))
+    throw py::value_error("motion: no 'features' array [T, C] (a dict from Pipeline.generate)");
+  const FloatArray f = py::cast<FloatArray>(d["features"]);
+  if (f.ndim() != 2)
+    throw py::value_error("motion: 'features' has " + std::to_string(f.ndim()) +
+                          " dimensions, expected 2 ([T, C])");
+  sigcl::Motion m;
+  m.frames = static_cast<int>(f.shape(0));
+  m.channels = static_cast<int>(f.shape(1));
+  m.features = values(f);
+  return m;
+}
+
+sigcl::UtteranceInput utterance_from(const py::dict& d) {
+  sigcl::UtteranceInput u;
+  auto text = [&](const char* key, std::string& out) {
+    if (d.contains(key) && !d[key].is_none()) out = py::str(d[key]);
+  };
+  text("audio", u.audio);
+  text("words", u.words);
+  text("tags", u.tags);
+  text("tagged_transcript", u.tagged_transcript);
+  text("global_embedding", u.global_embedding);
+  if (d.contains("samples")) {
+    const FloatArray s = py::cast<FloatArray>(d["samples"]);
+    u.samples = values(s);
+    u.channels = s.ndim() == 2 ? static_cast<int>(s.shape(1)) : 1;
+    if (s.ndim() > 2) throw py::value_error("audio: expected a [n] or [n, channels] array");
+    u.sample_rate = d.contains("sample_rate") && !d["sample_rate"].is_none()
+                        ? py::cast<int>(d["sample_rate"]) : 0;
+  }
+  if (d.contains("word_list")) {
+    std::vector<sigcl::WordTiming> words;
+    for (const auto& w : d["word_list"]) {
+      const auto t = py::cast<py::sequence>(w);
+      if (t.size() != 3) throw py::value_error("words: each word is (text, start, end)");
+      words.push_back(
+          {py::cast<std::string>(t[0]), py::cast<double>(t[1]), py::cast<double>(t[2])});
+    }
+    u.word_list = std::move(words);
+  }
+  if (d.contains("tags_json")) u.tags_json = py::cast<std::string>(d["tags_json"]);
+  if (d.contains("global_embedding_values"))
+    u.global_embedding_values = values(py::cast<FloatArray>(d["global_embedding_values"]));
+  if (d.contains("utterance_id") && !d["utterance_id"].is_none())
+    u.utterance_id = py::cast<std::uint32_t>(d["utterance_id"]);
+  return u;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_sigcl, m) {
+  m.doc() = "sigcl engine bindings (use the sigcl package, not this module)";
+  static py::exception<sigcl::Error> sigcl_error(m, "Error", PyExc_RuntimeError);
+  static py::exception<sigcl::Error> build_error(m, "KernelBuildError", sigcl_error.ptr());
+  g_sigcl_error = sigcl_error.ptr();
+  g_kernel_build_error = build_error.ptr();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const sigcl::Error& e) {
+      using Kind = sigcl::Error::Kind;
+      switch (e.kind()) {
+        case Kind::input: PyErr_SetString(PyExc_ValueError, e.what()); break;
+        case Kind::out_of_memory: PyErr_SetString(PyExc_MemoryError, e.what()); break;
+        case Kind::kernel_build: PyErr_SetString(g_kernel_build_error, e.what()); break;
+        default: PyErr_SetString(g_sigcl_error, e.what()); break;
+      }
+    }
+  });
+
+  m.def("devices", [] {
+    py::list out;
+    for (const auto& d : sigcl::devices()) {
+      py::dict e;
+      e["index"] = d.index;
+      e["name"] = d.name;
+      e["platform"] = d.platform;
+      e["type"] = d.type;
+      e["global_memory_bytes"] = d.global_memory_bytes;
+      out.append(e);
+    }
+    return out;
+  });
+
+  m.def("default_settings", [] {
+    const sigcl::Settings s;
+    py::dict d;
+    d["steps"] = s.steps;
+    d["eta"] = s.eta;
+    d["seed"] = s.seed;
+    d["jmi_mode"] = s.jmi_mode;
+    d["lam"] = s.lambda;
+    d["blend"] = s.blend;
+    d["rho"] = s.rho;
+    d["vmin"] = s.v_min;
+    d["depth"] = s.depth;
+    return d;
+  });
+
+  py::class_<sigcl::Pipeline>(m, "Engine")
+      .def(py::init<const std::string&, const std::string&>(), py::arg("model"),
+           py::arg("device") = std::string(), py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("device_name", &sigcl::Pipeline::device_name)
+      .def_property_readonly("untrained", &sigcl::Pipeline::untrained)
+      .def("generate",
+           [](const sigcl::Pipeline& p, const py::list& utterances, const py::dict& settings,
+              const py::object& progress) {
+             std::vector<sigcl::UtteranceInput> inputs;
+             for (const auto& u : utterances)
+               inputs.push_back(utterance_from(py::cast<py::dict>(u)));
+             sigcl::Settings s;
+             s.bank = settings.contains("bank") && !settings["bank"].is_none()
+                          ? py::str(settings["bank"]).cast<std::string>() : std::string();
+             s.steps = py::cast<int>(settings["steps"]);
+             s.eta = py::cast<double>(settings["eta"]);
+             s.seed = py::cast<std::uint64_t>(settings["seed"]);
+             s.jmi_mode = py::cast<std::string>(settings["jmi_mode"]);
+             s.lambda = py::cast<float>(settings["lam"]);
+             s.blend = py::cast<int>(settings["blend"]);
+             s.rho = py::cast<double>(settings["rho"]);
+             s.v_min = py::cast<double>(settings["vmin"]);
+             s.depth = py::cast<int>(settings["depth"]);
+             std::function<void(int, int)> report;
+             // A Python exception from `progress` ends the run and is raised as it was.
+             std::optional<py::error_already_set> raised;
+             // sigcl::Pipeline calls it from this thread, so re-taking the GIL cannot deadlock.
+             if (!progress.is_none())
+               report = [&progress, &raised](int done, int total) {
+                 py::gil_scoped_acquire gil;
+                 try {
+                   progress(done, total);
+                 } catch (py::error_already_set& e) {
+                   raised.emplace(std::move(e));
+                   throw std::runtime_error("the progress callback raised an exception");
+                 }
+               };
+             std::vector<sigcl::Motion> motions;
+             try {
+               py::gil_scoped_release release;
+               motions = p.generate(inputs, s, report);
+             } catch (const sigcl::Error&) {
+               if (raised) throw *raised;
+               throw;
+             }
+             py::list out;
+             for (const auto& mo : motions) out.append(motion_dict(mo));
+             return out;
+           },
+           py::arg("utterances"), py::arg("settings"), py::arg("progress") = py::none());
+
+  m.def("write_npz", [](const std::string& path, const py::dict& motion) {
+    const sigcl::Motion mo = motion_from(motion);
+    py::gil_scoped_release release;
+    sigcl::write_npz(path, mo);
+  });
+  m.def("write_bvh", [](const std::string& path, const py::dict& motion) {
+    const sigcl::Motion mo = motion_from(motion);
+    py::gil_scoped_release release;
+    sigcl::write_bvh(path, mo);
+  });
+}
