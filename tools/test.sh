@@ -44,7 +44,8 @@ python() {
   "$root/tools/build.sh"  # the CLI the tests compare the module with
   local venv
   venv="$(mktemp -d "${TMPDIR:-/tmp}/sigcl-python.XXXXXX")"
-  trap 'rm -rf "$venv"' EXIT  # the stage is a subshell of its own
+  # shellcheck disable=SC2064  # expanded now: $venv is local, gone when the trap runs
+  trap "rm -rf '$venv'" EXIT  # the stage is a subshell of its own
   /usr/bin/python3 -m venv --system-site-packages "$venv"
   # With ccache, the engine's objects are the normal build's: same compiler name (pip's build
   # would otherwise pick x86_64-linux-gnu-g++, another ccache key), same flags.
