@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <optional>
+#include <type_traits>
 
 #include "sigcl/sigcl.h"
 
@@ -51,6 +52,20 @@ sigcl::Motion motion_from(const py::dict& d) {
   m.channels = static_cast<int>(f.shape(1));
   m.features = values(f);
   return m;
+}
+
+// The one table of Python setting names (Pipeline.generate's keywords) and Settings fields.
+template <class F>
+void for_each_setting(sigcl::Settings& s, F&& f) {
+  f("steps", s.steps);
+  f("eta", s.eta);
+  f("seed", s.seed);
+  f("jmi_mode", s.jmi_mode);
+  f("lam", s.lambda);
+  f("blend", s.blend);
+  f("rho", s.rho);
+  f("vmin", s.v_min);
+  f("depth", s.depth);
 }
 
 sigcl::UtteranceInput utterance_from(const py::dict& d) {
@@ -126,17 +141,9 @@ PYBIND11_MODULE(_sigcl, m) {
   });
 
   m.def("default_settings", [] {
-    const sigcl::Settings s;
+    sigcl::Settings s;
     py::dict d;
-    d["steps"] = s.steps;
-    d["eta"] = s.eta;
-    d["seed"] = s.seed;
-    d["jmi_mode"] = s.jmi_mode;
-    d["lam"] = s.lambda;
-    d["blend"] = s.blend;
-    d["rho"] = s.rho;
-    d["vmin"] = s.v_min;
-    d["depth"] = s.depth;
+    for_each_setting(s, [&d](const char* key, const auto& value) { d[key] = value; });
     return d;
   });
 
@@ -154,15 +161,9 @@ PYBIND11_MODULE(_sigcl, m) {
              sigcl::Settings s;
              s.bank = settings.contains("bank") && !settings["bank"].is_none()
                           ? py::str(settings["bank"]).cast<std::string>() : std::string();
-             s.steps = py::cast<int>(settings["steps"]);
-             s.eta = py::cast<double>(settings["eta"]);
-             s.seed = py::cast<std::uint64_t>(settings["seed"]);
-             s.jmi_mode = py::cast<std::string>(settings["jmi_mode"]);
-             s.lambda = py::cast<float>(settings["lam"]);
-             s.blend = py::cast<int>(settings["blend"]);
-             s.rho = py::cast<double>(settings["rho"]);
-             s.v_min = py::cast<double>(settings["vmin"]);
-             s.depth = py::cast<int>(settings["depth"]);
+             for_each_setting(s, [&settings](const char* key, auto& value) {
+               value = py::cast<std::decay_t<decltype(value)>>(settings[key]);
+             });
              std::function<void(int, int)> report;
              // A Python exception from `progress` ends the run and is raised as it was.
              std::optional<py::error_already_set> raised;

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import sigcl
 
-from conftest import DEMO, TINY_MODEL, run_cli
+from conftest import DEMO, ROOT, TINY_MODEL, run_cli
 
 DEMO_FILES = dict(audio=DEMO / "speech.wav", words=DEMO / "speech.TextGrid")
 
@@ -122,3 +122,15 @@ def test_write_refuses_what_is_not_a_result(tmp_path):
     with pytest.raises(ValueError, match="features"):
         sigcl.write_npz(tmp_path / "x.npz", {"features": np.zeros((3, 7), np.float32)})
     assert not (tmp_path / "x.npz").exists()
+
+
+def test_kernel_build_failure_is_kernel_build_error(tmp_path, monkeypatch):
+    kernels = tmp_path / "kernels"
+    kernels.mkdir()
+    for src in (ROOT / "kernels").glob("*.cl"):
+        (kernels / src.name).write_text(src.read_text() + "\n#error broken on purpose\n")
+    monkeypatch.setenv("SIGCL_KERNEL_DIR", str(kernels))
+    monkeypatch.setenv("TMPDIR", str(tmp_path))  # where the build log goes
+    with pytest.raises(sigcl.KernelBuildError, match="build log") as err:
+        sigcl.Pipeline(TINY_MODEL).generate(**DEMO_FILES, steps=1)
+    assert isinstance(err.value, RuntimeError)
