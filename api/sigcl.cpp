@@ -123,6 +123,7 @@ pipeline::UtteranceFiles to_files(const UtteranceInput& in, std::size_t index) {
 pipeline::GenerateOptions to_options(const Settings& s) {
   pipeline::GenerateOptions o;
   o.bank = s.bank;
+  o.bank_json = s.bank_json;
   o.steps = s.steps;
   o.eta = s.eta;
   o.seed = s.seed;

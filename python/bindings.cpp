@@ -161,6 +161,8 @@ PYBIND11_MODULE(_sigcl, m) {
              sigcl::Settings s;
              s.bank = settings.contains("bank") && !settings["bank"].is_none()
                           ? py::str(settings["bank"]).cast<std::string>() : std::string();
+             if (settings.contains("bank_json"))
+               s.bank_json = py::cast<std::string>(settings["bank_json"]);
              for_each_setting(s, [&settings](const char* key, auto& value) {
                value = py::cast<std::decay_t<decltype(value)>>(settings[key]);
              });

@@ -128,7 +128,10 @@ PreparedRequest prepare_request(const model_io::Model& model,
   r.blend = o.blend;
 
   std::optional<io::GestureBank> bank;
-  if (!o.bank.empty()) bank = io::GestureBank::load(o.bank);
+  if (o.bank_json)
+    bank = io::GestureBank::parse(*o.bank_json, o.bank.empty() ? "." : o.bank);
+  else if (!o.bank.empty())
+    bank = io::GestureBank::load(o.bank);
   GestureCache gestures(bank ? &*bank : nullptr, o, r);
   const io::Vocabulary vocab(model.vocab);
 

@@ -32,6 +32,7 @@ struct UtteranceFiles {
 
 struct GenerateOptions {
   std::string bank;  // gesture bank folder (needed when any utterance has tags)
+  std::optional<std::string> bank_json;  // bank.json's text in memory; its files are in `bank`
   int steps = 20;
   double eta = 0;
   std::uint64_t seed = 0;

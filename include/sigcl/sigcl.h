@@ -69,6 +69,7 @@ struct UtteranceInput {
 struct SIGCL_API Settings {
   Settings();
   std::string bank;  // gesture bank folder (bank.json + clips), needed when there are tags
+  std::optional<std::string> bank_json;  // bank.json's text instead; its clips are in `bank`
   int steps;
   double eta;
   std::uint64_t seed;

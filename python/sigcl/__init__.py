@@ -100,7 +100,9 @@ class Pipeline:
         audio: a file path, or an array [n] / [n, channels] at `sample_rate` Hz (full scale ±1).
         words: a TextGrid / Whisper JSON path, or [(text, start_s, end_s), ...].
         tags: a tags JSON path, or the same content as a list: [{"gesture": ..., "word": i}].
-        global_embedding: a .npy path or an array [d_global]. bank: a gesture bank folder.
+        global_embedding: a .npy path or an array [d_global].
+        bank: a gesture bank folder, or bank.json's content as a dict ({"gestures": [...]}) with
+        "folder": where its clip files are (default: the current folder).
         settings: steps, eta, seed, jmi_mode, lam, blend, rho, vmin, depth (None: DEFAULTS).
         progress: called as progress(done, total) with DDIM iterations, in this thread.
         """
@@ -119,7 +121,12 @@ class Pipeline:
                 raise TypeError(f"generate: unknown setting {key!r} (known: {sorted(DEFAULTS)})")
             if value is not None:
                 chosen[key] = value
-        chosen["bank"] = None if bank is None else os.fspath(bank)
+        if isinstance(bank, dict):  # bank.json's content; "folder" holds its clip files
+            entries = dict(bank)
+            chosen["bank"] = os.fspath(entries.pop("folder", "."))
+            chosen["bank_json"] = json.dumps(entries)
+        else:
+            chosen["bank"] = None if bank is None else os.fspath(bank)
         inputs = []
         for i, u in enumerate(utterances):
             unknown = set(u) - set(_UTTERANCE_KEYS)

@@ -120,3 +120,17 @@ def test_global_embedding_array_equals_npy(cli, tmp_path):
     assert not np.array_equal(a["features"], p.generate(**args)["features"])
     with pytest.raises(ValueError, match=str(d)):
         p.generate(**args, global_embedding=e[:-1])
+
+
+def test_bank_dict_equals_bank_folder(tmp_path):
+    entries = json.loads((DEMO / "bank" / "bank.json").read_text())
+    p = sigcl.Pipeline(TINY_MODEL)
+    args = dict(audio=DEMO / "speech.wav", words=DEMO / "speech.TextGrid",
+                tags=DEMO / "tags.json", steps=3)
+    from_folder = p.generate(**args, bank=DEMO / "bank")
+    from_dict = p.generate(**args, bank=dict(entries, folder=DEMO / "bank"))
+    np.testing.assert_array_equal(from_dict["features"], from_folder["features"])
+    assert from_dict["summary"]["gestures"] == from_folder["summary"]["gestures"]
+    other = {"gestures": [{"id": "7", "name": "OTHER", "file": "other.npz"}], "folder": tmp_path}
+    with pytest.raises(ValueError, match="RIGHT HAND WAVE"):  # the tag names no bank entry
+        p.generate(**args, bank=other)
