@@ -15,6 +15,7 @@ packages=(
   libopenblas0-pthread
   clang-14 libclang-rt-14-dev sox
   openmpi-bin libopenmpi-dev
+  python3-pytest ninja-build
 )
 
 missing=()
