@@ -9,3 +9,9 @@ add_dependencies(sigcl_tests sigcl)
 
 # One ctest entry per Catch2 test case, so failures are reported by name and ctest -j spreads them.
 catch_discover_tests(sigcl_tests)
+
+# sigcl render and the glTF export (tests/test_render.cpp), and the checks of its outputs in real
+# clients: ffprobe, headless Chromium and Blender (tests/render/).
+target_link_libraries(sigcl_tests PRIVATE sigcl_render)
+target_include_directories(sigcl_tests SYSTEM PRIVATE ${SIGCL_TINYGLTF_INCLUDE})
+add_subdirectory(render)

@@ -8,13 +8,9 @@
 #include "host/io/atomic_file.h"
 #include "host/motion/rotation.h"
 
-// tinygltf is header-only: this file holds its implementation for the whole program. sigcl
-// writes no images, so stb_image is left out.
+// tinygltf is header-only: this file holds its implementation for the whole program.
 #define TINYGLTF_IMPLEMENTATION
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#include <tiny_gltf.h>
+#include "host/io/tinygltf_config.h"
 
 namespace sigcl::io {
 namespace {

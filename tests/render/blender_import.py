@@ -2,16 +2,17 @@
 
 Run headless:
   blender -b --factory-startup --python-exit-code 1 --python tests/render/blender_import.py -- \
-      OUT.bvh OUT.glb FRAMES
+      OUT.bvh OUT.glb OUT.json
 
-Checks, for each file: one armature with the 55 SMPL-X joints as bones, an action spanning FRAMES
-frames, and an upright body in the first frame (head above pelvis, by at least 0.3 m, in
-Blender's Z-up world).
+Checks, for each file: one armature with the 55 SMPL-X joints as bones, an action spanning the
+summary's "frames", and an upright body in the first frame (head above pelvis, by at least
+0.3 m, in Blender's Z-up world).
 
 Debian 12's Blender 3.4 BVH importer opens files with mode 'rU', which its Python 3.11 refuses;
 this script shadows `open` inside that add-on module at run time (no system file is edited).
 """
 import builtins
+import json
 import sys
 
 import bpy
@@ -71,8 +72,10 @@ def check(label, frames, first_frame):
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     if len(argv) != 3:
-        fail("usage: ... -- OUT.bvh OUT.glb FRAMES")
-    bvh, glb, frames = argv[0], argv[1], int(argv[2])
+        fail("usage: ... -- OUT.bvh OUT.glb OUT.json (generate's summary)")
+    bvh, glb = argv[0], argv[1]
+    with builtins.open(argv[2]) as f:
+        frames = int(json.load(f)["frames"])
     patch_bvh_open()
 
     clear_scene()
