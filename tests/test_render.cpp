@@ -68,13 +68,15 @@ TEST_CASE("forward kinematics: rest pose, a turned shoulder, root translation") 
     motion::Vec3 bone;
     for (int c = 0; c < 3; ++c) bone[c] = sk.joints[j][c] - sk.joints[kLeftShoulder][c];
     const motion::Vec3 turned = motion::apply(r, bone);
-    check_near(p2[j], {sk.joints[kLeftShoulder][0] + 0.02 + turned[0],
-                       sk.joints[kLeftShoulder][1] + turned[1], sk.joints[kLeftShoulder][2] + turned[2]});
+    check_near(p2[j],
+               {sk.joints[kLeftShoulder][0] + 0.02 + turned[0],
+                sk.joints[kLeftShoulder][1] + turned[1], sk.joints[kLeftShoulder][2] + turned[2]});
   }
   check_near(p2[kHead], {sk.joints[kHead][0] + 0.02, sk.joints[kHead][1], sk.joints[kHead][2]});
 }
 
-TEST_CASE("glTF: nodes with rest offsets, a skin, one channel per joint plus the root translation") {
+TEST_CASE(
+    "glTF: nodes with rest offsets, a skin, one channel per joint plus the root translation") {
   const auto& sk = motion::neutral_rest_skeleton();
   const int frames = 7;
   const motion::PoseTrack m = waving_track(frames, 0.9);  // past π: the quaternion sign flips
@@ -91,7 +93,8 @@ TEST_CASE("glTF: nodes with rest offsets, a skin, one channel per joint plus the
     CHECK(model.nodes[j].name == motion::joint_names()[j]);
     const int p = motion::joint_parents()[j];
     for (int c = 0; c < 3; ++c)
-      CHECK(model.nodes[j].translation[c] == Approx(sk.joints[j][c] - (p < 0 ? 0 : sk.joints[p][c])));
+      CHECK(model.nodes[j].translation[c] ==
+            Approx(sk.joints[j][c] - (p < 0 ? 0 : sk.joints[p][c])));
     if (p >= 0) {
       const auto& kids = model.nodes[p].children;
       CHECK(std::find(kids.begin(), kids.end(), j) != kids.end());
@@ -106,7 +109,8 @@ TEST_CASE("glTF: nodes with rest offsets, a skin, one channel per joint plus the
     const auto& a = model.accessors[accessor];
     const auto& v = model.bufferViews[a.bufferView];
     std::vector<float> out(v.byteLength / sizeof(float));
-    std::memcpy(out.data(), model.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset, v.byteLength);
+    std::memcpy(out.data(), model.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset,
+                v.byteLength);
     return out;
   };
   const auto& times = model.accessors[anim.samplers[0].input];
@@ -134,7 +138,8 @@ TEST_CASE("glTF: nodes with rest offsets, a skin, one channel per joint plus the
 // Pixels of `png` with the colour of a drawn bone (far from the light background), counted
 // per rectangle.
 struct Png {
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface{nullptr, &cairo_surface_destroy};
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface{
+      nullptr, &cairo_surface_destroy};
   int count(int x0, int y0, int x1, int y1, bool orange_only) const {
     cairo_surface_t* s = surface.get();
     const unsigned char* d = cairo_image_surface_get_data(s);
@@ -172,13 +177,16 @@ Png decode_png(const std::string& bytes) {
   return png;
 }
 
-TEST_CASE("contact sheet: both views drawn in every cell, the active joints only during their tag") {
+TEST_CASE(
+    "contact sheet: both views drawn in every cell, the active joints only during their tag") {
   render::Scene scene = scene_of(waving_track(24, 0.05));
   // Cell i shows frame i·23/11: cells 0..5 are frames 0..10, inside the tag [0, 11).
   scene.highlights.push_back({"WAVE", 0, 11, {kLeftShoulder, kLeftElbow, kLeftWrist}});
   const Png png = decode_png(render::sheet_png(scene));
-  REQUIRE(cairo_image_surface_get_width(png.surface.get()) == render::kSheetColumns * render::kSheetCellWidth);
-  REQUIRE(cairo_image_surface_get_height(png.surface.get()) == render::kSheetRows * render::kSheetCellHeight);
+  REQUIRE(cairo_image_surface_get_width(png.surface.get()) ==
+          render::kSheetColumns * render::kSheetCellWidth);
+  REQUIRE(cairo_image_surface_get_height(png.surface.get()) ==
+          render::kSheetRows * render::kSheetCellHeight);
   const int w = render::kSheetCellWidth, h = render::kSheetCellHeight;
   for (int i = 0; i < render::kSheetColumns * render::kSheetRows; ++i) {
     const int x = (i % render::kSheetColumns) * w, y = (i / render::kSheetColumns) * h;
@@ -186,8 +194,10 @@ TEST_CASE("contact sheet: both views drawn in every cell, the active joints only
     INFO("cell " << i << ", frame " << frame);
     CHECK(png.count(x, y, x + w / 2, y + h, false) > 100);      // front view
     CHECK(png.count(x + w / 2, y, x + w, y + h, false) > 100);  // side view
-    if (frame < 11) CHECK(png.count(x, y, x + w, y + h, true) > 20);
-    else CHECK(png.count(x, y, x + w, y + h, true) == 0);
+    if (frame < 11)
+      CHECK(png.count(x, y, x + w, y + h, true) > 20);
+    else
+      CHECK(png.count(x, y, x + w, y + h, true) == 0);
   }
 }
 
@@ -215,8 +225,9 @@ TEST_CASE("summary highlights: applied gestures only, names checked, frames must
   const std::string bad = summary(
       R"({"frames": 5, "gestures": [{"gesture_id": "1", "applied": true, "frames": [0, 5],
           "active_joints": ["right_elbw"]}]})");
-  CHECK_THROWS_WITH(render::load_highlights(bad, 5),
-                    Catch::Contains("gestures[0].active_joints[0]") && Catch::Contains("joint name"));
+  CHECK_THROWS_WITH(
+      render::load_highlights(bad, 5),
+      Catch::Contains("gestures[0].active_joints[0]") && Catch::Contains("joint name"));
 }
 
 TEST_CASE("viewer page: three.js, the motion and the audio inlined, every placeholder filled") {
@@ -243,9 +254,11 @@ TEST_CASE("render refuses: no output named, a missing ffmpeg (and then writes no
   r = test::run_cli("render '" + npz + "' --png '" + dir + "/s.png' --out '" + dir + "/v.mp4'",
                     "SIGCL_FFMPEG=/nonexistent/ffmpeg");
   CHECK(r.exit_code == 1);
-  CHECK_THAT(r.output, Catch::Contains("/nonexistent/ffmpeg") && Catch::Contains("install Debian's ffmpeg"));
+  CHECK_THAT(r.output,
+             Catch::Contains("/nonexistent/ffmpeg") && Catch::Contains("install Debian's ffmpeg"));
   CHECK_FALSE(std::filesystem::exists(dir + "/s.png"));
-  r = test::run_cli("render '" + npz + "' --html '" + dir + "/v.html' --three-js '" + dir + "/none.js'");
+  r = test::run_cli("render '" + npz + "' --html '" + dir + "/v.html' --three-js '" + dir +
+                    "/none.js'");
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Catch::Contains("none.js") && Catch::Contains("libjs-three"));
   r = test::run_cli("render '" + npz + "' --png '" + dir + "/s.png' --summary '" + npz + "'");

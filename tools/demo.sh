@@ -19,4 +19,7 @@ mkdir -p "$out"
 "$root/build/sigcl" generate --model "$model" \
   --audio "$root/demo/speech.wav" --words "$root/demo/speech.TextGrid" \
   --tags "$root/demo/tags.json" --bank "$root/demo/bank" \
-  --out "$out/demo.npz" --bvh "$out/demo.bvh"
+  --out "$out/demo.npz" --bvh "$out/demo.bvh" --gltf "$out/demo.glb"
+# Look at it: a video of the skeleton (front and side) with the speech, and a 3D viewer page.
+"$root/build/sigcl" render "$out/demo.npz" --audio "$root/demo/speech.wav" \
+  --summary "$out/demo.json" --out "$out/demo.mp4" --png "$out/demo.png" --html "$out/demo.html"

@@ -14,6 +14,7 @@ packages=(
   espeak-ng
   libopenblas0-pthread
   clang-14 libclang-rt-14-dev sox
+  libcairo2-dev ffmpeg libtinygltf-dev libjs-three fonts-dejavu-core chromium blender python3-pil
 )
 
 missing=()

@@ -22,7 +22,8 @@ std::string read_three_js(const std::string& path) {
   try {
     return io::read_input_file(path);
   } catch (const InputError&) {
-    throw InputError(path + ": three.js not found; --html inlines it: install Debian's libjs-three "
+    throw InputError(path +
+                     ": three.js not found; --html inlines it: install Debian's libjs-three "
                      "(tools/install-deps.sh) or name the file with --three-js");
   }
 }
@@ -47,8 +48,10 @@ void run(const Options& o) {
   if (!o.mp4.empty()) files.add(o.mp4, render::mp4_bytes(scene, wav));
   files.commit();
   std::printf("rendered %d frames at %g FPS%s\n", scene.frames, scene.fps,
-              scene.highlights.empty() ? "" : (", " + std::to_string(scene.highlights.size()) +
-                                               " JMI gesture(s) highlighted").c_str());
+              scene.highlights.empty()
+                  ? ""
+                  : (", " + std::to_string(scene.highlights.size()) + " JMI gesture(s) highlighted")
+                        .c_str());
   for (const auto& path : files.paths()) std::printf("wrote %s\n", path.c_str());
 }
 
@@ -56,17 +59,20 @@ void run(const Options& o) {
 
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("render", "Show a motion: MP4 video, PNG contact sheet, glTF, HTML viewer");
+  auto* cmd = app.add_subcommand("render",
+                                 "Show a motion: MP4 video, PNG contact sheet, glTF, HTML viewer");
   cmd->add_option("motion", o->npz, "BEAT2 .npz (what generate writes)")->required();
-  cmd->add_option("--audio", o->audio, "Speech audio for the sound track (WAV/AIFF/FLAC/Ogg Vorbis)");
+  cmd->add_option("--audio", o->audio,
+                  "Speech audio for the sound track (WAV/AIFF/FLAC/Ogg Vorbis)");
   cmd->add_option("--summary", o->summary,
                   "generate's JSON summary: highlight the active JMI joints over each tag");
   cmd->add_option("--out,-o", o->mp4, "MP4 video to write (front and side views; needs ffmpeg)");
   cmd->add_option("--png", o->png, "PNG contact sheet to write (frames spread over the motion)");
   cmd->add_option("--gltf", o->gltf, "glTF 2.0 binary (.glb) to write: skeleton + animation");
   cmd->add_option("--html", o->html, "Self-contained HTML 3D viewer to write (three.js inlined)");
-  cmd->add_option("--smplx-model", o->smplx_model,
-                  "SMPLX_NEUTRAL.npz: skeleton from J_regressor·v_template (default: neutral table)");
+  cmd->add_option(
+      "--smplx-model", o->smplx_model,
+      "SMPLX_NEUTRAL.npz: skeleton from J_regressor·v_template (default: neutral table)");
   cmd->add_option("--three-js", o->three_js, "three.js file to inline in --html")
       ->capture_default_str();
   cmd->callback([o] { run(*o); });

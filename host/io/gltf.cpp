@@ -76,15 +76,30 @@ std::string format_glb(const motion::RestSkeleton& sk, const motion::PoseTrack& 
     tinygltf::Node n;
     n.name = motion::joint_names()[j];
     const int p = parents[j];
-    for (int c = 0; c < 3; ++c) n.translation.push_back(sk.joints[j][c] - (p < 0 ? 0 : sk.joints[p][c]));
+    for (int c = 0; c < 3; ++c)
+      n.translation.push_back(sk.joints[j][c] - (p < 0 ? 0 : sk.joints[p][c]));
     for (int k = j + 1; k < kJoints; ++k)
       if (parents[k] == j) n.children.push_back(k);
     m.nodes.push_back(n);
   }
   std::vector<float> inverse_bind;
   for (int j = 0; j < kJoints; ++j) {  // column-major 4x4: identity with translation −rest_j
-    const float col[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, float(-sk.joints[j][0]),
-                           float(-sk.joints[j][1]), float(-sk.joints[j][2]), 1};
+    const float col[16] = {1,
+                           0,
+                           0,
+                           0,
+                           0,
+                           1,
+                           0,
+                           0,
+                           0,
+                           0,
+                           1,
+                           0,
+                           float(-sk.joints[j][0]),
+                           float(-sk.joints[j][1]),
+                           float(-sk.joints[j][2]),
+                           1};
     inverse_bind.insert(inverse_bind.end(), col, col + 16);
   }
   tinygltf::Skin skin;
@@ -113,12 +128,14 @@ std::string format_glb(const motion::RestSkeleton& sk, const motion::PoseTrack& 
       const float xyzw[4] = {float(q.x), float(q.y), float(q.z), float(q.w)};  // glTF order
       std::copy(xyzw, xyzw + 4, &quats[4 * t]);
     }
-    add_channel(anim, j, "rotation", input, add_accessor(m, quats, TINYGLTF_TYPE_VEC4, t_count, false));
+    add_channel(anim, j, "rotation", input,
+                add_accessor(m, quats, TINYGLTF_TYPE_VEC4, t_count, false));
   }
   std::vector<float> root(3 * t_count);
   for (std::size_t i = 0; i < root.size(); ++i)
     root[i] = static_cast<float>(sk.joints[0][i % 3] + mo.trans[i]);
-  add_channel(anim, 0, "translation", input, add_accessor(m, root, TINYGLTF_TYPE_VEC3, t_count, false));
+  add_channel(anim, 0, "translation", input,
+              add_accessor(m, root, TINYGLTF_TYPE_VEC3, t_count, false));
   m.animations.push_back(anim);
   m.buffers[0].name = "motion";
 

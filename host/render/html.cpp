@@ -35,14 +35,12 @@ std::string script_json(const nlohmann::json& j) {
 std::string viewer_html(const Scene& s, const std::string& wav, const std::string& three_js) {
   nlohmann::json highlights = nlohmann::json::array();
   for (const auto& h : s.highlights)
-    highlights.push_back({{"name", h.name}, {"begin", h.begin}, {"end", h.end}, {"joints", h.joints}});
+    highlights.push_back(
+        {{"name", h.name}, {"begin", h.begin}, {"end", h.end}, {"joints", h.joints}});
   std::vector<std::string> names(motion::joint_names().begin(), motion::joint_names().end());
-  const nlohmann::json data = {{"fps", s.fps},
-                               {"frames", s.frames},
-                               {"parents", motion::joint_parents()},
-                               {"names", names},
-                               {"highlights", highlights},
-                               {"title", s.title}};
+  const nlohmann::json data = {
+      {"fps", s.fps},   {"frames", s.frames},       {"parents", motion::joint_parents()},
+      {"names", names}, {"highlights", highlights}, {"title", s.title}};
   std::vector<float> xyz;
   xyz.reserve(3 * s.positions.size());
   for (const auto& p : s.positions)
@@ -51,7 +49,8 @@ std::string viewer_html(const Scene& s, const std::string& wav, const std::strin
   const std::pair<const char*, std::string> fills[] = {
       {"@THREE_JS@", three_js},
       {"@DATA@", script_json(data)},
-      {"@MOTION@", base64(reinterpret_cast<const unsigned char*>(xyz.data()), xyz.size() * sizeof(float))},
+      {"@MOTION@",
+       base64(reinterpret_cast<const unsigned char*>(xyz.data()), xyz.size() * sizeof(float))},
       {"@AUDIO@", base64(reinterpret_cast<const unsigned char*>(wav.data()), wav.size())}};
   // One pass over the template, so a placeholder-like text inside what is filled in stays as is.
   const std::string page = kViewerPage;

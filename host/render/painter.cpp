@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "host/common/error.h"
 #include "host/motion/skeleton.h"
 
 namespace sigcl::render {
@@ -22,7 +23,7 @@ constexpr Rgb kRight{0.80, 0.20, 0.15};   // the body's right
 constexpr Rgb kCentre{0.25, 0.25, 0.25};  // spine, head
 constexpr Rgb kActive{1.00, 0.60, 0.00};  // JMI's active joints during their tag
 constexpr Rgb kText{0.10, 0.10, 0.10};
-constexpr double kMargin = 1.15;          // the panel spans the motion's extent times this
+constexpr double kMargin = 1.15;  // the panel spans the motion's extent times this
 
 Rgb side_colour(int j) {
   const std::string name = motion::joint_names()[j];
@@ -34,6 +35,14 @@ Rgb side_colour(int j) {
 void set(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
 
 }  // namespace
+
+Canvas::Canvas(cairo_format_t format, int width, int height)
+    : surface_(cairo_image_surface_create(format, width, height), &cairo_surface_destroy),
+      cr_(cairo_create(surface_.get()), &cairo_destroy) {
+  if (cairo_status(cr_.get()) != CAIRO_STATUS_SUCCESS)
+    throw RuntimeError("cairo: cannot create a " + std::to_string(width) + "x" +
+                       std::to_string(height) + " image");
+}
 
 Framing fit_framing(const Scene& s) {
   motion::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
@@ -105,8 +114,8 @@ void paint_view(cairo_t* cr, const Scene& s, const Framing& f, int t, View view,
     const double size = std::max(9.0, h / 36);
     cairo_set_font_size(cr, size);
     char line[96];
-    std::snprintf(line, sizeof line, "%s  %.2f s  frame %d/%d", view == View::front ? "front" : "side",
-                  s.fps > 0 ? t / s.fps : 0.0, t, s.frames);
+    std::snprintf(line, sizeof line, "%s  %.2f s  frame %d/%d",
+                  view == View::front ? "front" : "side", s.fps > 0 ? t / s.fps : 0.0, t, s.frames);
     cairo_move_to(cr, x0 + 0.5 * size, y0 + 1.4 * size);
     cairo_show_text(cr, line);
     double ty = y0 + 2.8 * size;

@@ -11,9 +11,9 @@ namespace sigcl::render {
 
 // One gesture of the summary's "gestures" list that JMI applied.
 struct Highlight {
-  std::string name;          // gesture_name, else gesture_id
-  int begin = 0, end = 0;    // frames [begin, end) of the tag interval
-  std::vector<int> joints;   // active joint indices
+  std::string name;         // gesture_name, else gesture_id
+  int begin = 0, end = 0;   // frames [begin, end) of the tag interval
+  std::vector<int> joints;  // active joint indices
 };
 
 struct Scene {
@@ -21,7 +21,7 @@ struct Scene {
   double fps = 0;
   std::vector<motion::Vec3> positions;  // [frames, 55], metres, SMPL-X axes
   std::vector<Highlight> highlights;
-  std::string title;                    // for captions: the npz's file name
+  std::string title;  // for captions: the npz's file name
 };
 
 // A BEAT2 .npz as generate writes it (poses, trans, mocap_frame_rate), checked.

@@ -18,28 +18,27 @@ cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int
 
 std::string sheet_png(const Scene& s) {
   const int cells = kSheetColumns * kSheetRows;
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_RGB24, kSheetColumns * kSheetCellWidth,
-                                 kSheetRows * kSheetCellHeight),
-      &cairo_surface_destroy);
-  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
-  if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) throw RuntimeError("cairo: cannot create the sheet");
+  const Canvas canvas(CAIRO_FORMAT_RGB24, kSheetColumns * kSheetCellWidth,
+                      kSheetRows * kSheetCellHeight);
+  cairo_t* cr = canvas.cr();
   const Framing framing = fit_framing(s);
   for (int i = 0; i < cells; ++i) {
     // Evenly spaced, first and last frame included.
-    const int t = cells == 1 || s.frames == 1 ? 0 : static_cast<int>(
-        static_cast<long long>(i) * (s.frames - 1) / (cells - 1));
-    cairo_save(cr.get());
-    cairo_translate(cr.get(), (i % kSheetColumns) * kSheetCellWidth, (i / kSheetColumns) * kSheetCellHeight);
-    paint_frame(cr.get(), s, framing, t, kSheetCellWidth, kSheetCellHeight);
-    cairo_rectangle(cr.get(), 0.5, 0.5, kSheetCellWidth - 1, kSheetCellHeight - 1);
-    cairo_set_source_rgb(cr.get(), 0.5, 0.5, 0.5);
-    cairo_set_line_width(cr.get(), 1);
-    cairo_stroke(cr.get());
-    cairo_restore(cr.get());
+    const int t = cells == 1 || s.frames == 1
+                      ? 0
+                      : static_cast<int>(static_cast<long long>(i) * (s.frames - 1) / (cells - 1));
+    cairo_save(cr);
+    cairo_translate(cr, (i % kSheetColumns) * kSheetCellWidth,
+                    (i / kSheetColumns) * kSheetCellHeight);
+    paint_frame(cr, s, framing, t, kSheetCellWidth, kSheetCellHeight);
+    cairo_rectangle(cr, 0.5, 0.5, kSheetCellWidth - 1, kSheetCellHeight - 1);
+    cairo_set_source_rgb(cr, 0.5, 0.5, 0.5);
+    cairo_set_line_width(cr, 1);
+    cairo_stroke(cr);
+    cairo_restore(cr);
   }
   std::string png;
-  if (cairo_surface_write_to_png_stream(surface.get(), append_png, &png) != CAIRO_STATUS_SUCCESS)
+  if (cairo_surface_write_to_png_stream(canvas.surface(), append_png, &png) != CAIRO_STATUS_SUCCESS)
     throw RuntimeError("cairo: cannot encode the contact sheet as PNG");
   return png;
 }

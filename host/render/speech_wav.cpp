@@ -14,7 +14,9 @@ struct Memory {
   std::string bytes;
   sf_count_t pos = 0;
 };
-sf_count_t mem_length(void* u) { return static_cast<sf_count_t>(static_cast<Memory*>(u)->bytes.size()); }
+sf_count_t mem_length(void* u) {
+  return static_cast<sf_count_t>(static_cast<Memory*>(u)->bytes.size());
+}
 sf_count_t mem_seek(sf_count_t offset, int whence, void* u) {
   auto* m = static_cast<Memory*>(u);
   const sf_count_t base = whence == SEEK_SET ? 0 : whence == SEEK_CUR ? m->pos : mem_length(u);

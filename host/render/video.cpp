@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -59,13 +60,13 @@ class IgnoreSigpipe {
  private:
   static const struct sigaction& ignore() {
     static struct sigaction sa = [] {
-      struct sigaction s{};
+      struct sigaction s {};
       s.sa_handler = SIG_IGN;
       return s;
     }();
     return sa;
   }
-  struct sigaction old_{};
+  struct sigaction old_ {};
   bool sigaction_ok_ = false;
 };
 
@@ -127,7 +128,8 @@ class Ffmpeg {
       } catch (const std::exception&) {
       }
       if (text.size() > 400) text = text.substr(text.size() - 400);
-      throw RuntimeError("ffmpeg failed (status " + std::to_string(status) + "): " + io::one_line(text));
+      throw RuntimeError("ffmpeg failed (status " + std::to_string(status) +
+                         "): " + io::one_line(text));
     }
   }
 
@@ -147,32 +149,34 @@ std::string ffmpeg_program() {
 std::string mp4_bytes(const Scene& s, const std::string& wav) {
   const TempDir tmp;
   const std::string video = tmp.file("render.mp4");
-  std::vector<std::string> args = {ffmpeg_program(), "-nostdin", "-hide_banner", "-loglevel", "error",
-                                   "-f", "rawvideo", "-pix_fmt", "bgra",  // cairo's ARGB32, little-endian
-                                   "-s", std::to_string(kVideoWidth) + "x" + std::to_string(kVideoHeight),
-                                   "-r", std::to_string(s.fps), "-i", "pipe:0"};
+  // Input: raw frames on stdin, BGRA (cairo's ARGB32 in little-endian memory).
+  const std::string size = std::to_string(kVideoWidth) + "x" + std::to_string(kVideoHeight);
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%g", s.fps);
+  std::vector<std::string> args = {ffmpeg_program(), "-nostdin", "-hide_banner", "-loglevel",
+                                   "error", "-f", "rawvideo", "-pix_fmt", "bgra", "-s", size,
+                                   "-r", rate, "-i", "pipe:0"};
   if (!wav.empty()) {
     const std::string audio = tmp.file("speech.wav");
     io::write_file_atomic(audio, wav);
-    args.insert(args.end(), {"-i", audio, "-map", "0:v", "-map", "1:a", "-c:a", "aac", "-b:a", "128k"});
+    args.insert(args.end(),
+                {"-i", audio, "-map", "0:v", "-map", "1:a", "-c:a", "aac", "-b:a", "128k"});
   }
-  args.insert(args.end(), {"-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-pix_fmt", "yuv420p",
-                           "-movflags", "+faststart", "-f", "mp4", video});
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, kVideoWidth, kVideoHeight), &cairo_surface_destroy);
-  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
-  if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) throw RuntimeError("cairo: cannot create a frame");
-  const int stride = cairo_image_surface_get_stride(surface.get());
+  args.insert(args.end(), {"-c:v", "libx264", "-preset", "veryfast", "-crf", "20", "-pix_fmt",
+                           "yuv420p", "-movflags", "+faststart", "-f", "mp4", video});
+  const Canvas canvas(CAIRO_FORMAT_ARGB32, kVideoWidth, kVideoHeight);
+  const int stride = cairo_image_surface_get_stride(canvas.surface());
   const Framing framing = fit_framing(s);
   const IgnoreSigpipe no_sigpipe;
   Ffmpeg ffmpeg(args, tmp.file("ffmpeg.log"));
   for (int t = 0; t < s.frames; ++t) {
-    paint_frame(cr.get(), s, framing, t, kVideoWidth, kVideoHeight);
-    cairo_surface_flush(surface.get());
-    const unsigned char* data = cairo_image_surface_get_data(surface.get());
+    paint_frame(canvas.cr(), s, framing, t, kVideoWidth, kVideoHeight);
+    cairo_surface_flush(canvas.surface());
+    const unsigned char* data = cairo_image_surface_get_data(canvas.surface());
     bool ok = true;
     for (int y = 0; y < kVideoHeight && ok; ++y)
-      ok = ffmpeg.write(data + static_cast<std::size_t>(y) * stride, 4 * static_cast<std::size_t>(kVideoWidth));
+      ok = ffmpeg.write(data + static_cast<std::size_t>(y) * stride,
+                        4 * static_cast<std::size_t>(kVideoWidth));
     if (!ok) break;  // ffmpeg exited; finish() reports why
   }
   ffmpeg.finish();

@@ -2,12 +2,14 @@
 
 namespace sigcl::render {
 
-// three.js r111 (Debian's libjs-three): BufferGeometry, CylinderBufferGeometry, MeshLambertMaterial.
+// three.js r111 (Debian's libjs-three): BufferGeometry, CylinderBufferGeometry,
+// MeshLambertMaterial.
 // Time: the audio's clock while it plays, else the page's; `?t=S` seeks and pauses.
 const char* const kViewerPage = R"html(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>sigcl motion</title>
 <style>
-html,body{margin:0;height:100%;background:#f4f4f0;font:14px "DejaVu Sans",sans-serif;overflow:hidden}
+html,body{margin:0;height:100%;background:#f4f4f0;overflow:hidden;
+font:14px "DejaVu Sans",sans-serif}
 #bar{position:absolute;left:0;right:0;bottom:0;padding:8px;background:rgba(255,255,255,.85);
 display:flex;gap:8px;align-items:center}
 #seek{flex:1}#info{position:absolute;left:8px;top:8px;color:#222}#jmi{color:#d80}
@@ -72,10 +74,11 @@ const jointGeo = new THREE.SphereBufferGeometry(1, 12, 8);
 const boneGeo = new THREE.CylinderBufferGeometry(1, 1, 1, 8);
 const joints = [], bones = [];
 for (let j = 0; j < J; ++j) {
-  const m = new THREE.Mesh(jointGeo, new THREE.MeshLambertMaterial({color: sideColour(DATA.names[j])}));
+  const colour = sideColour(DATA.names[j]);
+  const m = new THREE.Mesh(jointGeo, new THREE.MeshLambertMaterial({color: colour}));
   scene.add(m); joints.push(m);
   if (DATA.parents[j] < 0) { bones.push(null); continue; }
-  const b = new THREE.Mesh(boneGeo, new THREE.MeshLambertMaterial({color: sideColour(DATA.names[j])}));
+  const b = new THREE.Mesh(boneGeo, new THREE.MeshLambertMaterial({color: colour}));
   scene.add(b); bones.push(b);
 }
 const up = new THREE.Vector3(0, 1, 0), a = new THREE.Vector3(), b = new THREE.Vector3();
@@ -83,7 +86,10 @@ function pose(frame) {
   const base = frame * J * 3;
   const active = new Array(J).fill(false), running = [];
   for (const h of DATA.highlights)
-    if (frame >= h.begin && frame < h.end) { running.push(h.name); for (const j of h.joints) active[j] = true; }
+    if (frame >= h.begin && frame < h.end) {
+      running.push(h.name);
+      for (const j of h.joints) active[j] = true;
+    }
   for (let j = 0; j < J; ++j) {
     a.set(motion[base + 3 * j], motion[base + 3 * j + 1], motion[base + 3 * j + 2]);
     const colour = active[j] ? ACTIVE : sideColour(DATA.names[j]);
@@ -112,7 +118,8 @@ function draw() {
   const frame = Math.min(DATA.frames - 1, Math.max(0, Math.round(time * DATA.fps)));
   pose(frame);
   seek.value = time;
-  document.getElementById("clock").textContent = time.toFixed(2) + " s / " + duration.toFixed(2) + " s";
+  document.getElementById("clock").textContent =
+      time.toFixed(2) + " s / " + duration.toFixed(2) + " s";
   renderer.render(scene, camera);
 }
 function tick() {
