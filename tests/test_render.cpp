@@ -49,6 +49,18 @@ void check_near(const motion::Vec3& a, const motion::Vec3& b, double tol = 1e-9)
   for (int c = 0; c < 3; ++c) CHECK(a[c] == Approx(b[c]).margin(tol));
 }
 
+tinygltf::Model load_glb(const std::string& glb) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  const bool ok = loader.LoadBinaryFromMemory(
+      &model, &err, &warn, reinterpret_cast<const unsigned char*>(glb.data()),
+      static_cast<unsigned>(glb.size()));
+  INFO(err << warn);
+  REQUIRE(ok);
+  return model;
+}
+
 render::Scene scene_of(const motion::PoseTrack& m) {
   render::MotionFile f{m, 30.0, "synthetic.npz"};
   return render::make_scene(f, motion::neutral_rest_skeleton());
@@ -80,14 +92,7 @@ TEST_CASE(
   const auto& sk = motion::neutral_rest_skeleton();
   const int frames = 7;
   const motion::PoseTrack m = waving_track(frames, 0.9);  // past π: the quaternion sign flips
-  const std::string glb = io::format_glb(sk, m, 30.0);
-  tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  std::string err, warn;
-  REQUIRE(loader.LoadBinaryFromMemory(&model, &err, &warn,
-                                      reinterpret_cast<const unsigned char*>(glb.data()),
-                                      static_cast<unsigned>(glb.size())));
-  INFO(err << warn);
+  const tinygltf::Model model = load_glb(io::format_glb(sk, m, 30.0));
   REQUIRE(model.nodes.size() == std::size_t(kJoints));
   for (int j = 0; j < kJoints; ++j) {
     CHECK(model.nodes[j].name == motion::joint_names()[j]);
@@ -264,6 +269,32 @@ TEST_CASE("render refuses: no output named, a missing ffmpeg (and then writes no
   r = test::run_cli("render '" + npz + "' --png '" + dir + "/s.png' --summary '" + npz + "'");
   CHECK(r.exit_code == 2);
   CHECK_FALSE(std::filesystem::exists(dir + "/s.png"));
+}
+
+TEST_CASE("render --gltf --smplx-model: the converter takes the user's skeleton") {
+  const std::string dir = test::temp_dir();
+  // joints = J_regressor · v_template with an identity regressor: joint j at j·(1, 2, 3) cm.
+  const std::size_t J = kJoints;
+  std::vector<double> regressor(J * J, 0.0), vertices(J * 3);
+  for (std::size_t j = 0; j < J; ++j) {
+    regressor[j * J + j] = 1.0;
+    for (int a = 0; a < 3; ++a) vertices[j * 3 + a] = 0.01 * (a + 1) * double(j);
+  }
+  io::NpzWriter smplx;
+  smplx.add("J_regressor", io::NpyArray::from_float64({J, J}, regressor));
+  smplx.add("v_template", io::NpyArray::from_float64({J, 3}, vertices));
+  smplx.write(dir + "/SMPLX_TEST.npz");
+  io::write_beat2_npz(dir + "/m.npz", waving_track(3, 0.1));
+  const auto r = test::run_cli("render '" + dir + "/m.npz' --gltf '" + dir + "/m.glb' --smplx-model '" +
+                               dir + "/SMPLX_TEST.npz'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const tinygltf::Model model = load_glb(io::read_input_file(dir + "/m.glb"));
+  REQUIRE(model.nodes.size() == J);
+  for (int j = 1; j < kJoints; ++j)
+    for (int a = 0; a < 3; ++a)
+      CHECK(model.nodes[j].translation[a] ==
+            Approx(0.01 * (a + 1) * (j - motion::joint_parents()[j])).margin(1e-6));
 }
 
 }  // namespace

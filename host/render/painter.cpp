@@ -1,8 +1,12 @@
 #include "host/render/painter.h"
 
+#include <fontconfig/fontconfig.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <mutex>
 #include <string>
 
 #include "host/common/error.h"
@@ -39,6 +43,15 @@ void set(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
 Canvas::Canvas(cairo_format_t format, int width, int height)
     : surface_(cairo_image_surface_create(format, width, height), &cairo_surface_destroy),
       cr_(cairo_create(surface_.get()), &cairo_destroy) {
+  // cairo's font cache and fontconfig's configuration live until exit; freeing them there keeps
+  // LeakSanitizer runs clean (every canvas is gone by then).
+  static std::once_flag release_at_exit;
+  std::call_once(release_at_exit, [] {
+    std::atexit([] {
+      cairo_debug_reset_static_data();
+      FcFini();
+    });
+  });
   if (cairo_status(cr_.get()) != CAIRO_STATUS_SUCCESS)
     throw RuntimeError("cairo: cannot create a " + std::to_string(width) + "x" +
                        std::to_string(height) + " image");
