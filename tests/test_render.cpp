@@ -285,8 +285,8 @@ TEST_CASE("render --gltf --smplx-model: the converter takes the user's skeleton"
   smplx.add("v_template", io::NpyArray::from_float64({J, 3}, vertices));
   smplx.write(dir + "/SMPLX_TEST.npz");
   io::write_beat2_npz(dir + "/m.npz", waving_track(3, 0.1));
-  const auto r = test::run_cli("render '" + dir + "/m.npz' --gltf '" + dir + "/m.glb' --smplx-model '" +
-                               dir + "/SMPLX_TEST.npz'");
+  const auto r = test::run_cli("render '" + dir + "/m.npz' --gltf '" + dir +
+                               "/m.glb' --smplx-model '" + dir + "/SMPLX_TEST.npz'");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const tinygltf::Model model = load_glb(io::read_input_file(dir + "/m.glb"));
