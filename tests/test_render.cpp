@@ -273,16 +273,19 @@ TEST_CASE("render refuses: no output named, a missing ffmpeg (and then writes no
 
 TEST_CASE("render --gltf --smplx-model: the converter takes the user's skeleton") {
   const std::string dir = test::temp_dir();
-  // joints = J_regressor · v_template with an identity regressor: joint j at j·(1, 2, 3) cm.
-  const std::size_t J = kJoints;
-  std::vector<double> regressor(J * J, 0.0), vertices(J * 3);
-  for (std::size_t j = 0; j < J; ++j) {
-    regressor[j * J + j] = 1.0;
-    for (int a = 0; a < 3; ++a) vertices[j * 3 + a] = 0.01 * (a + 1) * double(j);
-  }
+  // joints = J_regressor · v_template: joint j is the mean of two vertices placed ±2 cm around
+  // j·(1, 2, 3) cm, so the regressor's weights matter, not just its pattern.
+  const std::size_t J = kJoints, V = 2 * J;
+  std::vector<double> weights(J * V, 0.0), verts(V * 3);
+  for (std::size_t j = 0; j < J; ++j)
+    for (std::size_t k : {2 * j, 2 * j + 1}) {
+      weights[j * V + k] = 0.5;
+      for (int a = 0; a < 3; ++a)
+        verts[k * 3 + a] = 0.01 * (a + 1) * double(j) + (k % 2 ? 0.02 : -0.02);
+    }
   io::NpzWriter smplx;
-  smplx.add("J_regressor", io::NpyArray::from_float64({J, J}, regressor));
-  smplx.add("v_template", io::NpyArray::from_float64({J, 3}, vertices));
+  smplx.add("v_template", io::NpyArray::from_float64({V, 3}, verts));
+  smplx.add("J_regressor", io::NpyArray::from_float64({J, V}, weights));
   smplx.write(dir + "/SMPLX_TEST.npz");
   io::write_beat2_npz(dir + "/m.npz", waving_track(3, 0.1));
   const auto r = test::run_cli("render '" + dir + "/m.npz' --gltf '" + dir +
