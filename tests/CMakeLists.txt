@@ -41,3 +41,8 @@ add_test(NAME reproduce_smoke
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(reproduce_smoke PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;SIGCL_CLI=$<TARGET_FILE:sigcl>")
+# sigcl render and the glTF export (tests/test_render.cpp), and the checks of its outputs in real
+# clients: ffprobe, headless Chromium and Blender (tests/render/).
+target_link_libraries(sigcl_tests PRIVATE sigcl_render)
+target_include_directories(sigcl_tests SYSTEM PRIVATE ${SIGCL_TINYGLTF_INCLUDE})
+add_subdirectory(render)

@@ -16,6 +16,7 @@ packages=(
   clang-14 libclang-rt-14-dev sox
   openmpi-bin libopenmpi-dev
   python3-pytest ninja-build
+  libcairo2-dev ffmpeg libtinygltf-dev libjs-three fonts-dejavu-core chromium blender python3-pil
 )
 
 missing=()
