@@ -3,6 +3,8 @@
 
   tools/export_onnx.py --config paper|tiny|FILE.json --seed S --out F.onnx
                        [--checkpoint state_dict.pt] [--vocab words.txt]
+  tools/export_onnx.py --checkpoint CKPT --out F.onnx      (a tools/train.py checkpoint: its own
+                       config, vocabulary and normalisation; training facts in the metadata)
 """
 import argparse
 import io
@@ -17,6 +19,8 @@ from onnx import numpy_helper
 from npz_io import atomic_write
 from signature_config import SignatureConfig, load_config
 from signature_model import SignatureDenoiser, build_model
+from training import checkpoint as training_checkpoint
+from training.objective import LOSS_TERMS
 
 OPSET = 17
 FORMAT_VERSION = 1
@@ -40,6 +44,15 @@ def example_inputs(cfg: SignatureConfig, batch: int = 2, frames: int = 5):
             torch.randn(batch, cfg.d_global, generator=g))
 
 
+def training_metadata(state: dict) -> dict:
+    """What a tools/train.py checkpoint says about its training (keys signature.training.*)."""
+    data = {k: v for k, v in state["data"].items() if k != "fingerprint"}
+    last = state["history"][-1] if state["history"] else None
+    losses = dict(zip(("step",) + LOSS_TERMS, last)) if last else {}
+    return {"training.data": json.dumps(data), "training.steps": str(state["step"]),
+            "training.settings": json.dumps(state["train"]), "training.losses": json.dumps(losses)}
+
+
 def metadata(cfg: SignatureConfig, untrained: bool, seed: int) -> dict:
     keys = ["d_motion", "d_audio", "d_text", "d_model", "n_layers", "n_heads", "d_ff", "d_global",
             "vocab_size", "window", "overlap", "audio_sample_rate", "samples_per_frame", "fps",
@@ -59,7 +72,7 @@ def metadata(cfg: SignatureConfig, untrained: bool, seed: int) -> dict:
     return {"signature." + k: v for k, v in meta.items()}
 
 
-def to_onnx(model: SignatureDenoiser, untrained: bool, seed: int) -> onnx.ModelProto:
+def to_onnx(model: SignatureDenoiser, untrained: bool, seed: int, extra: dict = None) -> onnx.ModelProto:
     buf = io.BytesIO()
     with torch.no_grad():
         torch.onnx.export(model, example_inputs(model.cfg), buf, opset_version=OPSET,
@@ -72,7 +85,9 @@ def to_onnx(model: SignatureDenoiser, untrained: bool, seed: int) -> onnx.ModelP
         if name not in present:
             proto.graph.initializer.append(
                 numpy_helper.from_array(getattr(model, name).numpy(), name=name))
-    for k, v in metadata(model.cfg, untrained, seed).items():
+    meta = metadata(model.cfg, untrained, seed)
+    meta.update({"signature." + k: v for k, v in (extra or {}).items()})
+    for k, v in meta.items():
         proto.metadata_props.add(key=k, value=v)
     return proto
 
@@ -89,20 +104,40 @@ def export(cfg: SignatureConfig, seed: int, out: str, checkpoint: str = None) ->
     return save_atomic(to_onnx(model, untrained=checkpoint is None, seed=seed), out)
 
 
+def export_trained(state: dict, out: str) -> int:
+    """A training checkpoint → ONNX; untrained only when it has taken no step (its initial weights)."""
+    cfg = training_checkpoint.config_of(state)
+    model = SignatureDenoiser(cfg)
+    model.load_state_dict(state["model"], strict=True)
+    proto = to_onnx(model.eval(), untrained=state["step"] == 0, seed=state["train"]["seed"],
+                    extra=training_metadata(state))
+    return save_atomic(proto, out)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--config", required=True, help="paper, tiny or a JSON file")
+    ap.add_argument("--config", help="paper, tiny or a JSON file (not with a training checkpoint)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the untrained weights")
     ap.add_argument("--out", required=True)
     ap.add_argument("--checkpoint", help="a state_dict .pt of SignatureDenoiser (trained weights)")
     ap.add_argument("--vocab", help="a word list, one per line, line k = id k (overrides the config)")
     args = ap.parse_args(argv)
+    t0 = time.time()
+    state = torch.load(args.checkpoint, map_location="cpu") if args.checkpoint else None
+    if training_checkpoint.is_training_checkpoint(state):
+        if args.config or args.vocab:
+            ap.error("a training checkpoint carries its config and vocabulary: no --config/--vocab")
+        size = export_trained(state, args.out)
+        print(f"export_onnx: {args.out}: step {state['step']}, {size / 1e6:.1f} MB in "
+              f"{time.time() - t0:.1f} s", file=sys.stderr)
+        return
+    if not args.config:
+        ap.error("--config is required (unless --checkpoint is a tools/train.py checkpoint)")
     cfg = load_config(args.config)
     if args.vocab:
         with open(args.vocab, encoding="utf-8") as f:
             words = [w.rstrip("\n") for w in f]
         cfg = SignatureConfig(**{**cfg.__dict__, "vocab": words, "vocab_size": len(words)})
-    t0 = time.time()
     size = export(cfg, args.seed, args.out, args.checkpoint)
     print(f"export_onnx: {args.out}: {size / 1e6:.1f} MB in {time.time() - t0:.1f} s", file=sys.stderr)
 

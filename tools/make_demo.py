@@ -64,7 +64,7 @@ def make_speech():
     return intervals, len(audio)
 
 
-def write_textgrid(intervals, n_samples):
+def write_textgrid(intervals, n_samples, path=os.path.join(DEMO, "speech.TextGrid")):
     """Word intervals with the silences between them as empty intervals, as Praat/MFA write."""
     end = n_samples / RATE
     rows, t = [], 0.0
@@ -81,7 +81,7 @@ def write_textgrid(intervals, n_samples):
     for i, (a, b, text) in enumerate(rows, 1):
         out += [f"        intervals [{i}]:", f"            xmin = {a!r} ", f"            xmax = {b!r} ",
                 f'            text = "{text}" ']
-    with open(os.path.join(DEMO, "speech.TextGrid"), "w") as f:
+    with open(path, "w") as f:
         f.write("\n".join(out) + "\n")
 
 

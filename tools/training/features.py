@@ -1,0 +1,41 @@
+"""A take's motion → the model's feature rows x_n (docs/model_format.md): rot6d of the 55 joints,
+root translation, 4 foot contacts; resampled to 30 FPS the way host/motion/smplx_pose.h
+resample_clip does (slerp for rotations, linear for translation)."""
+import math
+
+import numpy as np
+import torch
+
+from signature_config import FEATURE_DIM, FPS
+from smplx_rig import N_JOINTS, ROT_CHANNELS
+
+from training import kinematics, rotation
+
+
+def resample(rot: torch.Tensor, trans: torch.Tensor, src_fps: float, dst_fps: float = FPS):
+    """rot [T, 55, 3, 3], trans [T, 3] at src_fps → the same at dst_fps: output frame i is the
+    source at p = i·src/dst, N = ⌊(T−1)·dst/src + 1e-9⌋ + 1 frames."""
+    T = rot.shape[0]
+    if src_fps == dst_fps or T < 2:
+        return rot, trans
+    n = math.floor((T - 1) * dst_fps / src_fps + 1e-9) + 1
+    p = torch.arange(n, dtype=torch.float64) * (src_fps / dst_fps)
+    i0 = p.floor().long().clamp(max=T - 1)
+    i1 = (i0 + 1).clamp(max=T - 1)
+    w = (p - i0.to(p.dtype))[:, None]
+    q = rotation.matrix_to_quat(rot)
+    q_out = rotation.slerp(q[i0], q[i1], w[:, None])
+    trans_out = trans[i0] * (1 - w) + trans[i1] * w
+    return rotation.quat_to_matrix(q_out), trans_out
+
+
+def take_features(poses: np.ndarray, trans: np.ndarray, fps: float) -> np.ndarray:
+    """poses [T, 165] axis-angle, trans [T, 3] metres at `fps` → features [N, 337] float32 at 30."""
+    aa = torch.from_numpy(np.asarray(poses, np.float64)).reshape(-1, N_JOINTS, 3)
+    rot = rotation.axis_angle_to_matrix(aa)
+    rot, tr = resample(rot, torch.from_numpy(np.asarray(trans, np.float64)), fps)
+    feet = kinematics.forward_kinematics(rot, tr, kinematics.CONTACT_JOINTS)
+    x = torch.cat([rotation.matrix_to_rot6d(rot).reshape(-1, ROT_CHANNELS), tr,
+                   kinematics.foot_contacts(feet)], dim=-1)
+    assert x.shape[1] == FEATURE_DIM
+    return x.to(torch.float32).numpy()

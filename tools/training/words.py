@@ -1,0 +1,76 @@
+"""Word timings → per-frame tokens, by the engine's rules (host/io/vocabulary.h normalize_word,
+host/io/words.h frame_tokens), and the Praat TextGrid reader for BEAT2's word tiers."""
+import re
+import string
+from collections import Counter
+from typing import List, Tuple
+
+import numpy as np
+
+from signature_config import PAD, UNK
+
+Word = Tuple[float, float, str]  # start s, end s, text as written
+
+_DROP = set(string.punctuation) - {"'"}
+
+
+def normalize_word(word: str) -> str:
+    """ASCII letters lower-cased, ’ read as ', other ASCII punctuation, spaces and controls
+    dropped, apostrophes trimmed from both ends; non-ASCII kept ("It's," → "it's")."""
+    out = []
+    for ch in word.replace("\u2019", "'"):
+        if ch.isascii() and (ch in _DROP or ch.isspace() or ord(ch) < 32 or ord(ch) == 127):
+            continue
+        out.append(ch.lower() if ch.isascii() else ch)
+    return "".join(out).strip("'")
+
+
+def is_placeholder_vocab(vocab: List[str]) -> bool:
+    """The untrained paper vocabulary `<wK>` that no real word matches (signature_config.py)."""
+    return all(w == f"<w{i}>" for i, w in enumerate(vocab[2:], 2))
+
+
+def build_vocab(word_lists: List[List[Word]], cap: int) -> List[str]:
+    """<pad>, <unk>, then the training words by falling count (ties alphabetical), ≤ cap ids."""
+    counts = Counter(w for words in word_lists for _, _, t in words for w in [normalize_word(t)] if w)
+    ranked = sorted(counts, key=lambda w: (-counts[w], w))
+    return ["<pad>", "<unk>"] + ranked[: max(0, cap - 2)]
+
+
+def frame_tokens(words: List[Word], vocab: List[str], n_frames: int, fps: int) -> np.ndarray:
+    """Frame n stands for the time (n + ½)/fps and takes the word whose [start, end) holds it
+    (UNK when not in `vocab`); gaps and words that normalise to nothing give PAD."""
+    ids = {normalize_word(w): i for i, w in reversed(list(enumerate(vocab))) if i >= 2}
+    tokens = np.full(n_frames, PAD, dtype=np.int64)
+    centres = (np.arange(n_frames) + 0.5) / fps
+    for start, end, text in words:
+        key = normalize_word(text)
+        if key:
+            tokens[(centres >= start) & (centres < end)] = ids.get(key, UNK)
+    return tokens
+
+
+_NUM = r"([-+0-9.eE]+)"
+
+
+def parse_textgrid(text: str, origin: str) -> List[Word]:
+    """Praat long-format TextGrid: the interval tier named "words", else the first interval tier;
+    blank intervals (silences) dropped; times must be finite, ordered and non-overlapping."""
+    tiers = re.split(r"\n\s*item \[\d+\]:", text)[1:]
+    if not tiers:
+        raise ValueError(f"{origin}: no tiers (expected a Praat long-format TextGrid)")
+    def intervals(tier):
+        return [(float(a), float(b), t.replace('""', '"')) for a, b, t in re.findall(
+            r"intervals \[\d+\]:\s*xmin = " + _NUM + r"\s*xmax = " + _NUM + r'\s*text = "((?:[^"]|"")*)"',
+            tier)]
+    interval_tiers = [t for t in tiers if '"IntervalTier"' in t]
+    if not interval_tiers:
+        raise ValueError(f"{origin}: no interval tier")
+    named = [t for t in interval_tiers if re.search(r'name = "words"', t)]
+    words = [w for w in intervals((named or interval_tiers)[0]) if w[2].strip()]
+    last = 0.0
+    for start, end, t in words:
+        if not (np.isfinite(start) and np.isfinite(end) and 0 <= start <= end) or start < last - 1e-6:
+            raise ValueError(f"{origin}: word {t!r} at [{start}, {end}] is out of order or invalid")
+        last = end
+    return words
