@@ -72,7 +72,8 @@ def metadata(cfg: SignatureConfig, untrained: bool, seed: int) -> dict:
     return {"signature." + k: v for k, v in meta.items()}
 
 
-def to_onnx(model: SignatureDenoiser, untrained: bool, seed: int, extra: dict = None) -> onnx.ModelProto:
+def to_onnx(model: SignatureDenoiser, untrained: bool, seed: int,
+            extra: dict = None) -> onnx.ModelProto:
     buf = io.BytesIO()
     with torch.no_grad():
         torch.onnx.export(model, example_inputs(model.cfg), buf, opset_version=OPSET,
@@ -105,7 +106,8 @@ def export(cfg: SignatureConfig, seed: int, out: str, checkpoint: str = None) ->
 
 
 def export_trained(state: dict, out: str) -> int:
-    """A training checkpoint → ONNX; untrained only when it has taken no step (its initial weights)."""
+    """A training checkpoint → ONNX; untrained only when it has taken no step (its initial
+    weights)."""
     cfg = training_checkpoint.config_of(state)
     model = SignatureDenoiser(cfg)
     model.load_state_dict(state["model"], strict=True)

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Train the SiGnature denoiser on BEAT2 or AMASS (the paper's objective: tools/training/objective.py).
+"""Train the SiGnature denoiser on BEAT2 or AMASS (the paper's objective:
+tools/training/objective.py).
 
   tools/train.py --data DIR --layout beat2|amass --config paper|tiny|FILE.json --steps N --out CKPT
                  [--init CKPT] [--resume] [--speaker ID|NAME] [--batch B] [--lr LR] [--stride S]
@@ -23,7 +24,8 @@ from signature_config import SignatureConfig, load_config
 from signature_model import SignatureDenoiser
 
 from training import checkpoint, curves, data, words
-from training.objective import LAMBDA_FC, LAMBDA_VEL, LOSS_TERMS, Objective, batch_rows, step_generator
+from training.objective import (LAMBDA_FC, LAMBDA_VEL, LOSS_TERMS, Objective, batch_rows,
+                                step_generator)
 
 
 @dataclasses.dataclass
@@ -52,15 +54,19 @@ def init_weights(model: SignatureDenoiser, seed: int) -> None:
 
 
 def parse_args(argv):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", required=True, help="dataset folder")
     ap.add_argument("--layout", choices=("beat2", "amass"), default="beat2")
-    ap.add_argument("--config", help="paper, tiny or a JSON file (default paper; with --init: the checkpoint's)")
+    ap.add_argument("--config",
+                    help="paper, tiny or a JSON file (default paper; with --init: the "
+                         "checkpoint's)")
     ap.add_argument("--steps", type=int, required=True, help="total optimiser steps")
     ap.add_argument("--out", required=True, help="checkpoint to write")
     ap.add_argument("--init", help="pre-trained checkpoint to fine-tune")
     ap.add_argument("--resume", action="store_true", help="continue --out if it exists")
-    ap.add_argument("--speaker", help="only takes of this speaker (BEAT2 id or name; AMASS subset folder)")
+    ap.add_argument("--speaker",
+                    help="only takes of this speaker (BEAT2 id or name; AMASS subset folder)")
     d = TrainSettings()
     ap.add_argument("--batch", type=int, default=d.batch)
     ap.add_argument("--lr", type=float, default=d.lr)
@@ -73,7 +79,7 @@ def parse_args(argv):
     ap.add_argument("--log-every", type=int, default=50)
     ap.add_argument("--checkpoint-every", type=int, default=1000)
     args = ap.parse_args(argv)
-    if args.steps < 0 or args.batch < 1 or args.stride < 1 or args.log_every < 1 or args.checkpoint_every < 1:
+    if args.steps < 0 or min(args.batch, args.stride, args.log_every, args.checkpoint_every) < 1:
         ap.error("--steps must be >= 0; --batch, --stride, --log-every, --checkpoint-every >= 1")
     if args.resume and args.init:
         ap.error("--resume continues --out; --init starts a new run: give one")
@@ -94,7 +100,8 @@ def setup(args):
             mine = checkpoint.config_dict(cfg)
             differ = [k for k in given if k not in ("vocab", "vocab_size") and given[k] != mine[k]]
             if differ:
-                raise ValueError(f"{args.init or args.out}: its config differs from --config in {differ}")
+                raise ValueError(f"{args.init or args.out}: its config differs from --config "
+                                 f"in {differ}")
     else:
         cfg = load_config(args.config or "paper")
     if resumed and resumed["train"] != dataclasses.asdict(settings):
@@ -112,8 +119,10 @@ def main(argv=None):
         takes = data.load_takes(args.data, args.layout, cfg, args.speaker)
         if not resumed and not init and words.is_placeholder_vocab(cfg.vocab):
             vocab = words.build_vocab([t.words for t in takes], cfg.vocab_size)
-            cfg = SignatureConfig(**{**checkpoint.config_dict(cfg), "vocab": vocab, "vocab_size": len(vocab)})
-        windows = data.make_windows(takes, cfg.vocab, cfg.window, settings.stride, cfg.samples_per_frame)
+            cfg = SignatureConfig(**{**checkpoint.config_dict(cfg), "vocab": vocab,
+                                     "vocab_size": len(vocab)})
+        windows = data.make_windows(takes, cfg.vocab, cfg.window, settings.stride,
+                                    cfg.samples_per_frame)
         summary = data.summary(args.layout, args.data, windows, settings.stride, args.speaker)
     except (data.DataError, ValueError, OSError) as e:
         print(f"train: {e}", file=sys.stderr)
@@ -146,14 +155,16 @@ def main(argv=None):
 
     def save():
         checkpoint.save(args.out, {
-            "config": checkpoint.config_dict(cfg), "model": {k: v.cpu() for k, v in model.state_dict().items()},
+            "config": checkpoint.config_dict(cfg),
+            "model": {k: v.cpu() for k, v in model.state_dict().items()},
             "optimizer": opt.state_dict(), "step": step, "train": dataclasses.asdict(settings),
             "rng": torch.get_rng_state(), "data": summary, "history": history, "pending": pending})
         # The unfinished interval shows in the curve but stays pending: a resumed run completes it.
         tail = [[step] + [p / pending[0] for p in pending[1:]]] if pending[0] else []
         curves.write(args.out, history + tail)
 
-    print(f"train: {summary['takes']} takes ({summary['skipped_short']} shorter than a window skipped), "
+    print(f"train: {summary['takes']} takes ({summary['skipped_short']} shorter than a window "
+          "skipped), "
           f"{summary['windows']} windows of {cfg.window} frames, vocabulary {cfg.vocab_size}, "
           f"{sum(p.numel() for p in model.parameters())} parameters, device {device}, "
           f"steps {step}..{args.steps}", file=sys.stderr)

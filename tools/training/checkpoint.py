@@ -1,7 +1,8 @@
 """Training checkpoints: one torch.save'd dict, written atomically.
 
   format      "sigcl-train-1"
-  config      SignatureConfig fields (audio_convs as dicts, the vocabulary the data was tokenised with)
+  config      SignatureConfig fields (audio_convs as dicts; the vocabulary the data was
+              tokenised with)
   model       SignatureDenoiser state_dict (motion_mean / motion_std from the training set)
   optimizer   AdamW state_dict;  step: steps done;  train: the training settings
   rng         torch's global CPU RNG state (batches themselves come from (seed, step))

@@ -65,7 +65,8 @@ def _motion(path: str, arrays: dict, default_fps: Optional[float]):
                         "(SMPL-X axis-angle of 55 joints)")
     trans = arrays.get("trans", np.zeros((poses.shape[0], 3)))
     if trans.shape != (poses.shape[0], 3):
-        raise DataError(f"{path}: field 'trans' is {list(trans.shape)}, expected [{poses.shape[0]}, 3]")
+        raise DataError(f"{path}: field 'trans' is {list(trans.shape)}, "
+                        f"expected [{poses.shape[0]}, 3]")
     fps = arrays.get("mocap_frame_rate", arrays.get("mocap_framerate", default_fps))
     try:
         fps = float(fps)
@@ -110,7 +111,8 @@ def _beat2_take(path: str, cfg: SignatureConfig) -> Take:
     name = os.path.splitext(os.path.basename(path))[0]
     m = BEAT2_NAME.match(name)
     if not m:
-        raise DataError(f"{path}: a BEAT2 file name starts SPEAKERID_NAME_ (e.g. 2_scott_0_1_1.npz)")
+        raise DataError(f"{path}: a BEAT2 file name starts SPEAKERID_NAME_ "
+                        "(e.g. 2_scott_0_1_1.npz)")
     x = _motion(path, _load_npz(path), None)
     audio = _read_audio(_beside(path, ".wav", "wave16k"), cfg.audio_sample_rate)
     grid = _beside(path, ".TextGrid", "textgrid")
@@ -135,7 +137,8 @@ def _amass_take(path: str, root: str, cfg: SignatureConfig) -> Optional[Take]:
                 np.zeros(x.shape[0] * cfg.samples_per_frame, np.float32), [])
 
 
-def load_takes(root: str, layout: str, cfg: SignatureConfig, speaker: Optional[str] = None) -> List[Take]:
+def load_takes(root: str, layout: str, cfg: SignatureConfig,
+               speaker: Optional[str] = None) -> List[Take]:
     if not os.path.isdir(root):
         raise DataError(f"{root}: not a folder")
     paths = sorted(glob.glob(os.path.join(root, "**", "*.npz"), recursive=True))
@@ -151,7 +154,8 @@ def load_takes(root: str, layout: str, cfg: SignatureConfig, speaker: Optional[s
             if t is not None and speaker in (None, t.speaker):
                 takes.append(t)
     if not takes:
-        raise DataError(f"{root}: no {layout} takes" + (f" of speaker {speaker}" if speaker else ""))
+        whose = f" of speaker {speaker}" if speaker else ""
+        raise DataError(f"{root}: no {layout} takes{whose}")
     return takes
 
 

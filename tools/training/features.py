@@ -30,7 +30,8 @@ def resample(rot: torch.Tensor, trans: torch.Tensor, src_fps: float, dst_fps: fl
 
 
 def take_features(poses: np.ndarray, trans: np.ndarray, fps: float) -> np.ndarray:
-    """poses [T, 165] axis-angle, trans [T, 3] metres at `fps` → features [N, 337] float32 at 30."""
+    """poses [T, 165] axis-angle, trans [T, 3] metres at `fps` → features [N, 337] float32 at
+    30 FPS."""
     aa = torch.from_numpy(np.asarray(poses, np.float64)).reshape(-1, N_JOINTS, 3)
     rot = rotation.axis_angle_to_matrix(aa)
     rot, tr = resample(rot, torch.from_numpy(np.asarray(trans, np.float64)), fps)

@@ -26,7 +26,7 @@ def rest_joints() -> torch.Tensor:
         for row in csv.reader(line for line in f if not line.startswith("#")):
             if row and row[0].strip() != "index":
                 rows.append(row)
-    assert [r[1].strip() for r in rows] == JOINT_NAMES, f"{REST_CSV}: joint names differ from the rig"
+    assert [r[1].strip() for r in rows] == JOINT_NAMES, f"{REST_CSV}: joint names differ"
     assert [int(r[2]) for r in rows] == PARENTS, f"{REST_CSV}: parents differ from the rig"
     return torch.tensor([[float(v) for v in r[3:6]] for r in rows], dtype=torch.float64)
 
@@ -34,7 +34,8 @@ def rest_joints() -> torch.Tensor:
 _REST = rest_joints()
 
 
-def forward_kinematics(rot: torch.Tensor, trans: torch.Tensor, joints=range(N_JOINTS)) -> torch.Tensor:
+def forward_kinematics(rot: torch.Tensor, trans: torch.Tensor,
+                       joints=range(N_JOINTS)) -> torch.Tensor:
     """Local rotations [..., 55, 3, 3] and root translation [..., 3] → world positions of `joints`
     [..., len(joints), 3]. SMPL-X: the pelvis sits at trans + its rest position; each joint at its
     parent's position plus the parent's global rotation applied to the rest-pose bone."""

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
-"""A small synthetic training set in both layouts, for the training tests (tools/training/test_training.py).
+"""A small synthetic training set in both layouts, for the training tests
+(tools/training/test_training.py).
 
   DIR/beat2/smplxflame_30/ID_NAME_0_K_K.npz   SMPL-X motion at 30 FPS (BEAT2 layout)
-  DIR/beat2/wave16k/…wav, textgrid/…TextGrid   speech from espeak-ng (16 kHz) and its exact words
+  DIR/beat2/wave16k/…wav, textgrid/…TextGrid   speech from espeak-ng (16 kHz), its exact words
   DIR/amass/SYNTH/S1/*_stageii.npz             motion at 60 and 120 FPS (`mocap_frame_rate`),
   DIR/amass/SYNTH/S1/shape.npz                 a body-shape file (no poses) the reader skips
 
@@ -60,7 +61,8 @@ def motion(rng, n, fps, envelope=None):
     for j, amp in ((16, 0.5), (17, 0.5), (18, 0.9), (19, 0.9), (20, 0.4), (21, 0.4)):
         axis = rng.standard_normal(3)
         f, ph = rng.uniform(0.6, 1.8), rng.uniform(0, 2 * np.pi)
-        poses[:, j] = (amp * (0.3 + 0.7 * env) * np.sin(2 * np.pi * f * t + ph))[:, None] * axis / np.linalg.norm(axis)
+        swing = amp * (0.3 + 0.7 * env) * np.sin(2 * np.pi * f * t + ph)
+        poses[:, j] = swing[:, None] * axis / np.linalg.norm(axis)
     poses[:, 16, 2] += -1.1  # arms down from the T-pose
     poses[:, 17, 2] += 1.1
     poses[:, 3, 0] = 0.08 * np.sin(2 * np.pi * 0.4 * t)
@@ -93,16 +95,18 @@ def make_beat2(root, rng, tmp):
         n = int(round(seconds * FPS))
         y = signal.resample_poly(x, BEAT2_RATE, make_demo.RATE)[: int(round(seconds * BEAT2_RATE))]
         write_wav(os.path.join(dirs["wave16k"], stem + ".wav"), y, BEAT2_RATE)
-        make_demo.write_textgrid(intervals, total, os.path.join(dirs["textgrid"], stem + ".TextGrid"))
+        make_demo.write_textgrid(intervals, total,
+                                 os.path.join(dirs["textgrid"], stem + ".TextGrid"))
         # The speech envelope at 30 FPS drives the gesture amplitude, as a speaker's beats would.
         hop = make_demo.RATE / FPS
-        env = np.array([np.abs(x[int(i * hop):int((i + 1) * hop)]).mean() if int(i * hop) < len(x) else 0
-                        for i in range(n)])
+        env = np.array([np.abs(x[int(i * hop):int((i + 1) * hop)]).mean()
+                        if int(i * hop) < len(x) else 0 for i in range(n)])
         env = env / max(env.max(), 1e-9)
         poses, trans = motion(rng, n, FPS, env)
         np.savez(os.path.join(dirs["smplxflame_30"], stem + ".npz"), poses=poses, trans=trans,
                  betas=np.zeros(300, np.float32), expressions=np.zeros((n, 100), np.float32),
-                 mocap_frame_rate=np.array(FPS), gender=np.array("neutral"), model=np.array("smplx2020"))
+                 mocap_frame_rate=np.array(FPS), gender=np.array("neutral"),
+                 model=np.array("smplx2020"))
 
 
 def make_amass(root, rng):
@@ -110,13 +114,16 @@ def make_amass(root, rng):
     os.makedirs(d, exist_ok=True)
     for stem, fps, seconds in AMASS_TAKES:
         poses, trans = motion(rng, int(seconds * fps), fps)
-        np.savez(os.path.join(d, stem + ".npz"), poses=poses, trans=trans, betas=np.zeros(16, np.float32),
+        np.savez(os.path.join(d, stem + ".npz"), poses=poses, trans=trans,
+                 betas=np.zeros(16, np.float32),
                  mocap_frame_rate=np.array(float(fps)), gender=np.array("neutral"))
-    np.savez(os.path.join(d, "shape.npz"), betas=np.zeros(16, np.float32), gender=np.array("neutral"))
+    np.savez(os.path.join(d, "shape.npz"), betas=np.zeros(16, np.float32),
+             gender=np.array("neutral"))
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
@@ -124,7 +131,8 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         make_beat2(os.path.join(args.out, "beat2"), rng, tmp)
     make_amass(os.path.join(args.out, "amass"), rng)
-    print(f"make_synthetic: {len(BEAT2_TAKES)} BEAT2 and {len(AMASS_TAKES)} AMASS takes in {args.out}")
+    print(f"make_synthetic: {len(BEAT2_TAKES)} BEAT2 and {len(AMASS_TAKES)} AMASS takes in "
+          f"{args.out}")
 
 
 if __name__ == "__main__":

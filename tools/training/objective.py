@@ -28,7 +28,8 @@ class Objective:
 
     def draw(self, g: torch.Generator, batch: int, window: int, channels: int):
         """t ~ U{0..T−1} and ε ~ N(0, I), from `g` (CPU) so every device draws the same."""
-        return torch.randint(0, self.T, (batch,), generator=g), torch.randn(batch, window, channels, generator=g)
+        t = torch.randint(0, self.T, (batch,), generator=g)
+        return t, torch.randn(batch, window, channels, generator=g)
 
     def __call__(self, model, x_raw, audio, tokens, t, noise) -> dict:
         mean, std = model.motion_mean, model.motion_std

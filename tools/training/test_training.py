@@ -10,7 +10,8 @@ bad-data: a truncated npz, a wrong `poses` width and a missing TextGrid each giv
 overfit:  a model trained on the 40-frame "solo" take reproduces it through `sigcl generate`
           (20 DDIM steps, seed 0, the take's own speech and words): the RMS joint-rotation angle
           against the take is below OVERFIT_MAX_DEG and below OVERFIT_RATIO × that of the same
-          model before training (its initial weights with the data's normalisation).
+          model before training (its initial weights with the data's normalisation), over all 55
+          joints and over the joints the take moves.
 """
 import os
 import shutil
@@ -28,9 +29,9 @@ from training import checkpoint, curves, rotation  # noqa: E402
 PY = sys.executable
 # One thread: on this shared 2-core machine two torch threads spin against other jobs.
 THREADS = "1"
-OVERFIT_STEPS = 600
-OVERFIT_MAX_DEG = 6.0
-OVERFIT_RATIO = 0.35
+OVERFIT_STEPS = 500
+OVERFIT_MAX_DEG = 1.5
+OVERFIT_RATIO = 0.25
 
 
 def run(*args, check=True):
@@ -46,19 +47,22 @@ def synthetic(tmp):
 
 
 def train(data, layout, out, steps, *extra, check=True):
-    return run("train.py", "--data", data, "--layout", layout, "--config", "tiny", "--steps", str(steps),
-               "--out", out, "--threads", THREADS, "--device", "cpu", *extra, check=check)
+    return run("train.py", "--data", data, "--layout", layout, "--config", "tiny",
+               "--steps", str(steps), "--out", out, "--threads", THREADS, "--device", "cpu",
+               *extra, check=check)
 
 
 def case_loss(tmp):
     data = synthetic(tmp)
     for layout in ("beat2", "amass"):
         out = os.path.join(tmp, layout + ".pt")
-        train(os.path.join(data, layout), layout, out, 200, "--batch", "8", "--lr", "1e-3", "--log-every", "25")
+        train(os.path.join(data, layout), layout, out, 200, "--batch", "4", "--lr", "1e-3",
+              "--log-every", "25")
         h = np.array(checkpoint.load(out)["history"])
         csv_path, png_path = curves.paths(out)
         header = open(csv_path).readline().strip().split(",")
-        assert header[0] == "step" and all("loss" in c for c in header[1:]) and len(header) == 5, header
+        assert header[0] == "step" and len(header) == 5, header
+        assert all("loss" in c for c in header[1:]), header
         assert os.path.getsize(png_path) > 1000
         first, last = h[0, 1], h[-1, 1]
         print(f"{layout}: loss {first:.4g} (steps 1-25) -> {last:.4g} (steps 176-200)")
@@ -111,17 +115,26 @@ def case_bad_data(tmp):
     assert "4_lawrence_0_1_1.npz" in refused("missing TextGrid")
 
 
-def joint_angle_rms_deg(poses_a, poses_b):
-    ra = rotation.axis_angle_to_matrix(torch.from_numpy(poses_a.astype(np.float64)).reshape(-1, 55, 3))
-    rb = rotation.axis_angle_to_matrix(torch.from_numpy(poses_b.astype(np.float64)).reshape(-1, 55, 3))
-    return float(np.degrees(rotation.angle_between(ra, rb).pow(2).mean().sqrt()))
+def joint_angles(poses_a, poses_b):
+    """[T, 55] radians between two [T, 165] axis-angle tracks, joint by joint."""
+    ra, rb = (rotation.axis_angle_to_matrix(torch.from_numpy(p.astype(np.float64)).view(-1, 55, 3))
+              for p in (poses_a, poses_b))
+    return rotation.angle_between(ra, rb)
+
+
+def rms_deg(angles):
+    return float(np.degrees(angles.pow(2).mean().sqrt()))
 
 
 def case_overfit(tmp, sigcl):
     data = os.path.join(synthetic(tmp), "beat2")
     stem = "9_solo_0_1_1"
     truth = np.load(os.path.join(data, "smplxflame_30", stem + ".npz"))["poses"]
-    errors = {}
+    # The joints the take moves (more than 1° from its first frame somewhere): the others are
+    # still, and a model that outputs the mean pose already gets them nearly right.
+    still = np.repeat(truth[:1], len(truth), 0)
+    moving = joint_angles(truth, still).max(0).values > np.radians(1.0)
+    errors, moving_errors = {}, {}
     for label, steps in (("untrained", 0), ("trained", OVERFIT_STEPS)):
         ckpt, onnx = os.path.join(tmp, label + ".pt"), os.path.join(tmp, label + ".onnx")
         train(data, "beat2", ckpt, steps, "--speaker", "solo", "--batch", "8", "--lr", "2e-3",
@@ -137,11 +150,16 @@ def case_overfit(tmp, sigcl):
         assert ("UNTRAINED" in p.stderr) == (steps == 0), p.stderr
         gen = np.load(out)["poses"]
         assert gen.shape == truth.shape, (gen.shape, truth.shape)
-        errors[label] = joint_angle_rms_deg(gen, truth)
-    print(f"overfit: RMS joint-rotation error vs the take: trained {errors['trained']:.3f} deg, "
-          f"untrained {errors['untrained']:.3f} deg ({OVERFIT_STEPS} steps)")
+        angles = joint_angles(gen, truth)
+        errors[label], moving_errors[label] = rms_deg(angles), rms_deg(angles[:, moving])
+    print(f"overfit: RMS joint-rotation error vs the take, all 55 joints: trained "
+          f"{errors['trained']:.3f} deg, untrained {errors['untrained']:.3f} deg; the "
+          f"{int(moving.sum())} moving joints: trained {moving_errors['trained']:.3f} deg, "
+          "untrained "
+          f"{moving_errors['untrained']:.3f} deg ({OVERFIT_STEPS} steps)")
     assert errors["trained"] < OVERFIT_MAX_DEG, errors
     assert errors["trained"] < OVERFIT_RATIO * errors["untrained"], errors
+    assert moving_errors["trained"] < OVERFIT_RATIO * moving_errors["untrained"], moving_errors
 
 
 def main():

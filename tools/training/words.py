@@ -32,7 +32,8 @@ def is_placeholder_vocab(vocab: List[str]) -> bool:
 
 def build_vocab(word_lists: List[List[Word]], cap: int) -> List[str]:
     """<pad>, <unk>, then the training words by falling count (ties alphabetical), ≤ cap ids."""
-    counts = Counter(w for words in word_lists for _, _, t in words for w in [normalize_word(t)] if w)
+    counts = Counter(normalize_word(t) for words in word_lists for _, _, t in words)
+    counts.pop("", None)
     ranked = sorted(counts, key=lambda w: (-counts[w], w))
     return ["<pad>", "<unk>"] + ranked[: max(0, cap - 2)]
 
@@ -61,7 +62,8 @@ def parse_textgrid(text: str, origin: str) -> List[Word]:
         raise ValueError(f"{origin}: no tiers (expected a Praat long-format TextGrid)")
     def intervals(tier):
         return [(float(a), float(b), t.replace('""', '"')) for a, b, t in re.findall(
-            r"intervals \[\d+\]:\s*xmin = " + _NUM + r"\s*xmax = " + _NUM + r'\s*text = "((?:[^"]|"")*)"',
+            r"intervals \[\d+\]:\s*xmin = " + _NUM + r"\s*xmax = " + _NUM +
+            r'\s*text = "((?:[^"]|"")*)"',
             tier)]
     interval_tiers = [t for t in tiers if '"IntervalTier"' in t]
     if not interval_tiers:
@@ -70,7 +72,8 @@ def parse_textgrid(text: str, origin: str) -> List[Word]:
     words = [w for w in intervals((named or interval_tiers)[0]) if w[2].strip()]
     last = 0.0
     for start, end, t in words:
-        if not (np.isfinite(start) and np.isfinite(end) and 0 <= start <= end) or start < last - 1e-6:
+        valid = np.isfinite(start) and np.isfinite(end) and 0 <= start <= end
+        if not valid or start < last - 1e-6:
             raise ValueError(f"{origin}: word {t!r} at [{start}, {end}] is out of order or invalid")
         last = end
     return words
