@@ -11,7 +11,7 @@ add_dependencies(sigcl_tests sigcl)
 catch_discover_tests(sigcl_tests)
 
 # tools/train.py on the synthetic set of tools/training/make_synthetic.py, one entry per case.
-foreach(case loss resume bad-data)
+foreach(case loss finetune resume bad-data)
   add_test(NAME training.${case}
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/training/test_training.py ${case})
   list(APPEND SIGCL_TRAINING_TESTS training.${case})

@@ -117,8 +117,8 @@ def main(argv=None):
     try:
         cfg, settings, resumed, init = setup(args)
         takes = data.load_takes(args.data, args.layout, cfg, args.speaker)
-        if not resumed and not init and words.is_placeholder_vocab(cfg.vocab):
-            vocab = words.build_vocab([t.words for t in takes], cfg.vocab_size)
+        if not resumed:
+            vocab = words.data_vocab(cfg.vocab, [t.words for t in takes], fixed_size=bool(init))
             cfg = SignatureConfig(**{**checkpoint.config_dict(cfg), "vocab": vocab,
                                      "vocab_size": len(vocab)})
         windows = data.make_windows(takes, cfg.vocab, cfg.window, settings.stride,
@@ -187,7 +187,7 @@ def main(argv=None):
             r = history[-1] if not pending[0] else [step] + [p / pending[0] for p in pending[1:]]
             rate = (step - done0) * settings.batch / max(time.time() - t0, 1e-9)
             print(f"train: step {step}/{args.steps} loss {r[1]:.4g} (rec {r[2]:.4g} vel {r[3]:.4g} "
-                  f"foot {r[4]:.4g}) {rate:.1f} windows/s", file=sys.stderr)
+                  f"foot {r[4]:.4g}) {rate:.3g} windows/s", file=sys.stderr)
         if step % args.checkpoint_every == 0 and step < args.steps:
             save()
     save()

@@ -1,9 +1,12 @@
 #!/usr/bin/python3
 """Tests of tools/train.py on the synthetic set of make_synthetic.py (ctest runs each case).
 
-  test_training.py loss | resume | bad-data | overfit --sigcl build/sigcl
+  test_training.py loss | finetune | resume | bad-data | overfit --sigcl build/sigcl
 
 loss:     the tiny config's loss falls over 200 CPU steps on both layouts; CSV/PNG written.
+finetune: AMASS pre-training (placeholder vocabulary) then --init on BEAT2 speaker 2: the
+          speaker's words take the vocabulary rows, only its takes are used, the weights move,
+          and the export carries the data summary with the pre-training's.
 resume:   30 steps in one run == 20 steps, then --resume to 30 (bitwise weights and optimizer).
 bad-data: a truncated npz, a wrong `poses` width and a missing TextGrid each give one line on
           stderr naming the file, exit 2, and no checkpoint.
@@ -13,6 +16,7 @@ overfit:  a model trained on the 40-frame "solo" take reproduces it through `sig
           model before training (its initial weights with the data's normalisation), over all 55
           joints and over the joints the take moves.
 """
+import json
 import os
 import shutil
 import subprocess
@@ -86,6 +90,36 @@ def case_resume(tmp):
         for name in ("exp_avg", "exp_avg_sq"):
             assert (va[name] - sb["optimizer"]["state"][k][name]).abs().max().item() <= 1e-6
     assert np.allclose(np.array(sa["history"]), np.array(sb["history"]), rtol=1e-6, atol=0)
+
+
+def case_finetune(tmp):
+    data = synthetic(tmp)
+    cfg = json.load(open(os.path.join(TOOLS, "configs", "tiny.json")))
+    cfg.pop("vocab")
+    cfg["vocab_size"] = 30
+    cfg_path = os.path.join(tmp, "placeholder_vocab.json")
+    json.dump(cfg, open(cfg_path, "w"))
+    pre, fine = os.path.join(tmp, "pre.pt"), os.path.join(tmp, "fine.pt")
+    run("train.py", "--data", os.path.join(data, "amass"), "--layout", "amass",
+        "--config", cfg_path, "--steps", "10", "--batch", "4", "--out", pre, "--threads", THREADS)
+    train(os.path.join(data, "beat2"), "beat2", fine, 10, "--init", pre, "--speaker", "2",
+          "--batch", "4")
+    sp, sf = checkpoint.load(pre), checkpoint.load(fine)
+    assert sp["config"]["vocab"][2] == "<w2>" and sp["data"]["takes"] == 2, sp["data"]
+    vocab = sf["config"]["vocab"]
+    assert len(vocab) == 30 and {"hello", "think", "car"} <= set(vocab) and "small" not in vocab
+    assert sf["data"]["speakers"] == ["scott"] and sf["data"]["init"]["data"]["layout"] == "amass"
+    assert torch.equal(sp["model"]["motion_std"], sf["model"]["motion_std"])
+    moved = max((sp["model"][k] - sf["model"][k]).abs().max().item() for k in sp["model"])
+    assert moved > 0
+    onnx_path = os.path.join(tmp, "fine.onnx")
+    run("export_onnx.py", "--checkpoint", fine, "--out", onnx_path)
+    import onnx
+    meta = {p.key: p.value for p in onnx.load(onnx_path).metadata_props}
+    assert meta["signature.untrained"] == "false" and meta["signature.training.steps"] == "10"
+    assert json.loads(meta["signature.training.data"])["init"]["steps"] == 10
+    assert json.loads(meta["signature.vocab"]) == vocab
+    print(f"finetune: vocabulary {vocab[2:8]}…, weights moved by up to {moved:.3g}")
 
 
 def case_bad_data(tmp):
@@ -171,7 +205,9 @@ def main():
             assert sys.argv[2] == "--sigcl", "usage: test_training.py overfit --sigcl BINARY"
             case_overfit(tmp, os.path.abspath(sys.argv[3]))
         else:
-            {"loss": case_loss, "resume": case_resume, "bad-data": case_bad_data}[case](tmp)
+            cases = {"loss": case_loss, "finetune": case_finetune, "resume": case_resume,
+                     "bad-data": case_bad_data}
+            cases[case](tmp)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print(f"{case}: OK")

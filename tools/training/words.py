@@ -38,6 +38,20 @@ def build_vocab(word_lists: List[List[Word]], cap: int) -> List[str]:
     return ["<pad>", "<unk>"] + ranked[: max(0, cap - 2)]
 
 
+def data_vocab(vocab: List[str], word_lists: List[List[Word]], fixed_size: bool) -> List[str]:
+    """The vocabulary a run tokenises with. Real words (the tiny config's list, a trained
+    checkpoint's) are kept. Placeholders are replaced by the data's words; without words (AMASS)
+    they stay, so a fine-tuning run can still give their rows to its words. `fixed_size` (the
+    embedding of an --init checkpoint): the result keeps len(vocab) ids, the unused ones
+    placeholders."""
+    if not is_placeholder_vocab(vocab) or not any(word_lists):
+        return vocab
+    built = build_vocab(word_lists, len(vocab))
+    if fixed_size:
+        built += [f"<w{i}>" for i in range(len(built), len(vocab))]
+    return built
+
+
 def frame_tokens(words: List[Word], vocab: List[str], n_frames: int, fps: int) -> np.ndarray:
     """Frame n stands for the time (n + ½)/fps and takes the word whose [start, end) holds it
     (UNK when not in `vocab`); gaps and words that normalise to nothing give PAD."""
