@@ -6,7 +6,8 @@ it or in the sibling folders `wave16k/` and `textgrid/` as BEAT2 ships them. The
 file name's prefix: `2_scott_0_1_1.npz` → id 2, name "scott".
 AMASS (`--layout amass`): every `*.npz` with `poses` [T,165] at `mocap_frame_rate` or
 `mocap_framerate` (any rate; resampled to 30 FPS); no speech, so audio is silence and every
-frame token PAD. Files with only body shape (`shape.npz`, no `poses`) are skipped.
+frame token PAD. AMASS motion is in its mocap world, +Z up: it is turned to SMPL-X's +Y up.
+Files with only body shape (`shape.npz`, no `poses`) are skipped.
 
 A take shorter than one window is skipped; windows start every `stride` frames. Any unreadable
 or malformed file raises DataError naming it.
@@ -48,16 +49,22 @@ class Take:
     tokens: np.ndarray = None  # [N] int64, set once the vocabulary is known
 
 
+# The fields the reader uses; others (AMASS's markers, BEAT2's expressions) are not even read.
+FIELDS = ("poses", "trans", "mocap_frame_rate", "mocap_framerate")
+
+
 def _load_npz(path: str):
+    """The FIELDS a file has, and whether it has `betas` (a shape-only AMASS file)."""
     try:
         with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
+            arrays = {k: z[k] for k in FIELDS if k in z.files}
+            has_betas = "betas" in z.files
     except Exception as e:  # zipfile, numpy format and OS errors alike: the file is unusable
         raise DataError(f"{path}: not a readable .npz ({type(e).__name__}: {e})") from None
-    return arrays
+    return arrays, has_betas
 
 
-def _motion(path: str, arrays: dict, default_fps: Optional[float]):
+def _motion(path: str, arrays: dict, z_up: bool):
     poses = arrays.get("poses")
     if poses is None or poses.ndim != 2 or poses.shape[1] != 3 * N_JOINTS or poses.shape[0] < 2:
         shape = None if poses is None else list(poses.shape)
@@ -67,7 +74,7 @@ def _motion(path: str, arrays: dict, default_fps: Optional[float]):
     if trans.shape != (poses.shape[0], 3):
         raise DataError(f"{path}: field 'trans' is {list(trans.shape)}, "
                         f"expected [{poses.shape[0]}, 3]")
-    fps = arrays.get("mocap_frame_rate", arrays.get("mocap_framerate", default_fps))
+    fps = arrays.get("mocap_frame_rate", arrays.get("mocap_framerate"))
     try:
         fps = float(fps)
     except (TypeError, ValueError):
@@ -77,7 +84,7 @@ def _motion(path: str, arrays: dict, default_fps: Optional[float]):
     poses, trans = poses.astype(np.float64), trans.astype(np.float64)
     if not (np.isfinite(poses).all() and np.isfinite(trans).all()):
         raise DataError(f"{path}: 'poses' or 'trans' holds a non-finite value")
-    return features.take_features(poses, trans, fps)
+    return features.take_features(poses, trans, fps, z_up)
 
 
 def _read_audio(path: str, rate: int) -> np.ndarray:
@@ -113,7 +120,7 @@ def _beat2_take(path: str, cfg: SignatureConfig) -> Take:
     if not m:
         raise DataError(f"{path}: a BEAT2 file name starts SPEAKERID_NAME_ "
                         "(e.g. 2_scott_0_1_1.npz)")
-    x = _motion(path, _load_npz(path), None)
+    x = _motion(path, _load_npz(path)[0], z_up=False)
     audio = _read_audio(_beside(path, ".wav", "wave16k"), cfg.audio_sample_rate)
     grid = _beside(path, ".TextGrid", "textgrid")
     try:
@@ -128,10 +135,10 @@ def _beat2_take(path: str, cfg: SignatureConfig) -> Take:
 
 
 def _amass_take(path: str, root: str, cfg: SignatureConfig) -> Optional[Take]:
-    arrays = _load_npz(path)
-    if "poses" not in arrays and "betas" in arrays:
+    arrays, has_betas = _load_npz(path)
+    if "poses" not in arrays and has_betas:
         return None  # a subject's shape file
-    x = _motion(path, arrays, None)
+    x = _motion(path, arrays, z_up=True)
     name = os.path.relpath(path, root)
     return Take(name, None, name.split(os.sep)[0], x,
                 np.zeros(x.shape[0] * cfg.samples_per_frame, np.float32), [])

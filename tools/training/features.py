@@ -29,12 +29,29 @@ def resample(rot: torch.Tensor, trans: torch.Tensor, src_fps: float, dst_fps: fl
     return rotation.quat_to_matrix(q_out), trans_out
 
 
-def take_features(poses: np.ndarray, trans: np.ndarray, fps: float) -> np.ndarray:
-    """poses [T, 165] axis-angle, trans [T, 3] metres at `fps` → features [N, 337] float32 at
-    30 FPS."""
+# +Z up (AMASS's mocap world) → +Y up (SMPL-X's frame, BEAT2, the engine): −90° about X.
+Z_UP_TO_Y_UP = torch.tensor([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]], dtype=torch.float64)
+
+
+def to_y_up(rot: torch.Tensor, trans: torch.Tensor, fix: torch.Tensor = Z_UP_TO_Y_UP):
+    """Turn a whole take by `fix` about the world origin: the root rotation is pre-multiplied and,
+    since the pelvis sits at trans + J0, trans' = fix·(trans + J0) − J0."""
+    j0 = kinematics.REST_JOINTS[0]
+    rot = rot.clone()
+    rot[:, 0] = fix @ rot[:, 0]
+    return rot, (trans + j0) @ fix.T - j0
+
+
+def take_features(poses: np.ndarray, trans: np.ndarray, fps: float,
+                  z_up: bool = False) -> np.ndarray:
+    """poses [T, 165] axis-angle, trans [T, 3] metres at `fps` (+Y up, or +Z up when `z_up`) →
+    features [N, 337] float32 at 30 FPS, +Y up."""
     aa = torch.from_numpy(np.asarray(poses, np.float64)).reshape(-1, N_JOINTS, 3)
     rot = rotation.axis_angle_to_matrix(aa)
-    rot, tr = resample(rot, torch.from_numpy(np.asarray(trans, np.float64)), fps)
+    tr = torch.from_numpy(np.asarray(trans, np.float64))
+    if z_up:
+        rot, tr = to_y_up(rot, tr)
+    rot, tr = resample(rot, tr, fps)
     feet = kinematics.forward_kinematics(rot, tr, kinematics.CONTACT_JOINTS)
     x = torch.cat([rotation.matrix_to_rot6d(rot).reshape(-1, ROT_CHANNELS), tr,
                    kinematics.foot_contacts(feet)], dim=-1)

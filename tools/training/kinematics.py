@@ -31,7 +31,7 @@ def rest_joints() -> torch.Tensor:
     return torch.tensor([[float(v) for v in r[3:6]] for r in rows], dtype=torch.float64)
 
 
-_REST = rest_joints()
+REST_JOINTS = rest_joints()
 
 
 def forward_kinematics(rot: torch.Tensor, trans: torch.Tensor,
@@ -39,7 +39,7 @@ def forward_kinematics(rot: torch.Tensor, trans: torch.Tensor,
     """Local rotations [..., 55, 3, 3] and root translation [..., 3] → world positions of `joints`
     [..., len(joints), 3]. SMPL-X: the pelvis sits at trans + its rest position; each joint at its
     parent's position plus the parent's global rotation applied to the rest-pose bone."""
-    rest = _REST.to(device=rot.device, dtype=rot.dtype)
+    rest = REST_JOINTS.to(device=rot.device, dtype=rot.dtype)
     wanted = set(joints)
     need = set()
     for j in wanted:

@@ -5,6 +5,7 @@
   DIR/beat2/smplxflame_30/ID_NAME_0_K_K.npz   SMPL-X motion at 30 FPS (BEAT2 layout)
   DIR/beat2/wave16k/…wav, textgrid/…TextGrid   speech from espeak-ng (16 kHz), its exact words
   DIR/amass/SYNTH/S1/*_stageii.npz             motion at 60 and 120 FPS (`mocap_frame_rate`),
+                                               +Z up as AMASS stores it
   DIR/amass/SYNTH/S1/shape.npz                 a body-shape file (no poses) the reader skips
 
 Motion is parametric: per take, seeded arm swings, a spine sway and a head nod whose amplitude
@@ -25,7 +26,9 @@ from scipy import signal
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import make_demo  # noqa: E402  (espeak-ng per word, the TextGrid writer)
+import torch  # noqa: E402
 from signature_config import FPS  # noqa: E402
+from training import features, rotation  # noqa: E402
 
 BEAT2_RATE = 16000
 GAP = 0.06  # seconds between words
@@ -109,11 +112,22 @@ def make_beat2(root, rng, tmp):
                  model=np.array("smplx2020"))
 
 
+def z_up(poses, trans):
+    """A +Y-up take in AMASS's +Z-up world (the inverse of what the reader undoes)."""
+    rot = rotation.axis_angle_to_matrix(torch.from_numpy(poses.astype(np.float64)).view(-1, 55, 3))
+    rot, tr = features.to_y_up(rot, torch.from_numpy(trans.astype(np.float64)),
+                               features.Z_UP_TO_Y_UP.T)
+    root = rotation.quat_to_axis_angle(rotation.matrix_to_quat(rot[:, 0]))
+    poses = poses.copy().reshape(-1, 55, 3)
+    poses[:, 0] = root.numpy()
+    return poses.reshape(-1, 165).astype(np.float32), tr.numpy().astype(np.float32)
+
+
 def make_amass(root, rng):
     d = os.path.join(root, "SYNTH", "S1")
     os.makedirs(d, exist_ok=True)
     for stem, fps, seconds in AMASS_TAKES:
-        poses, trans = motion(rng, int(seconds * fps), fps)
+        poses, trans = z_up(*motion(rng, int(seconds * fps), fps))
         np.savez(os.path.join(d, stem + ".npz"), poses=poses, trans=trans,
                  betas=np.zeros(16, np.float32),
                  mocap_frame_rate=np.array(float(fps)), gender=np.array("neutral"))

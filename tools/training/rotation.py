@@ -56,6 +56,14 @@ def quat_to_matrix(q: torch.Tensor) -> torch.Tensor:
     return torch.stack(rows, -1).reshape(*q.shape[:-1], 3, 3)
 
 
+def quat_to_axis_angle(q: torch.Tensor) -> torch.Tensor:
+    """[..., 4] (w ≥ 0 or not) → [..., 3] with angle in [0, π]."""
+    q = torch.where(q[..., :1] < 0, -q, q)
+    s = q[..., 1:].norm(dim=-1, keepdim=True)
+    angle = 2 * torch.atan2(s, q[..., :1])
+    return q[..., 1:] * (angle / s.clamp_min(1e-12))
+
+
 def slerp(a: torch.Tensor, b: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
     """Shortest-path slerp of unit quaternions [..., 4], t broadcast [..., 1]; nlerp when close."""
     dot = (a * b).sum(-1, keepdim=True)

@@ -3,7 +3,8 @@
 
   test_training.py loss | finetune | resume | bad-data | overfit --sigcl build/sigcl
 
-loss:     the tiny config's loss falls over 200 CPU steps on both layouts; CSV/PNG written.
+loss:     the tiny config's loss falls over 200 CPU steps on both layouts; CSV/PNG written;
+          AMASS's +Z-up takes read back as the +Y-up motion they were made from.
 finetune: AMASS pre-training (placeholder vocabulary) then --init on BEAT2 speaker 2: the
           speaker's words take the vocabulary rows, only its takes are used, the weights move,
           and the export carries the data summary with the pre-training's.
@@ -28,7 +29,7 @@ import torch
 
 TOOLS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 sys.path.insert(0, TOOLS)
-from training import checkpoint, curves, rotation  # noqa: E402
+from training import checkpoint, curves, features, make_synthetic, rotation  # noqa: E402
 
 PY = sys.executable
 # One thread: on this shared 2-core machine two torch threads spin against other jobs.
@@ -57,6 +58,11 @@ def train(data, layout, out, steps, *extra, check=True):
 
 
 def case_loss(tmp):
+    # AMASS's +Z-up takes read back as the +Y-up motion they were made from.
+    poses, trans = make_synthetic.motion(np.random.default_rng(3), 60, 30)
+    y_up = features.take_features(poses, trans, 30)
+    assert np.abs(features.take_features(*make_synthetic.z_up(poses, trans), 30, z_up=True)
+                  - y_up).max() < 1e-5
     data = synthetic(tmp)
     for layout in ("beat2", "amass"):
         out = os.path.join(tmp, layout + ".pt")
