@@ -87,7 +87,7 @@ def parse_args(argv):
 
 
 def setup(args):
-    """(cfg, model, optimizer, state) for a fresh, fine-tuned or resumed run."""
+    """(cfg, settings, resumed, init): the config and the checkpoints a run starts from."""
     settings = TrainSettings(args.lr, TrainSettings.weight_decay, args.batch, args.stride,
                              args.lambda_vel, args.lambda_fc, args.seed)
     resumed = checkpoint.load(args.out) if args.resume and os.path.exists(args.out) else None
