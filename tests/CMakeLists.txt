@@ -46,3 +46,14 @@ set_tests_properties(reproduce_smoke PROPERTIES
 target_link_libraries(sigcl_tests PRIVATE sigcl_render)
 target_include_directories(sigcl_tests SYSTEM PRIVATE ${SIGCL_TINYGLTF_INCLUDE})
 add_subdirectory(render)
+# tools/train.py on the synthetic set of tools/training/make_synthetic.py, one entry per case.
+foreach(case loss finetune resume bad-data)
+  add_test(NAME training.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/training/test_training.py ${case})
+  list(APPEND SIGCL_TRAINING_TESTS training.${case})
+endforeach()
+add_test(NAME training.overfit
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/training/test_training.py overfit
+                 --sigcl $<TARGET_FILE:sigcl>)
+set_tests_properties(${SIGCL_TRAINING_TESTS} training.overfit PROPERTIES
+                     ENVIRONMENT PYTHONDONTWRITEBYTECODE=1 TIMEOUT 1200)
