@@ -7,6 +7,7 @@
 #include "host/common/error.h"
 #include "host/motion/skeleton.h"
 #include "host/pipeline/device_memory.h"
+#include "host/pipeline/sample_check.h"
 #include "host/runtime/cl_check.h"
 #include "model_io/tensor_specs.h"
 
@@ -307,6 +308,8 @@ Result Pipeline::run_batch(const Request& r, const std::vector<int>& sel,
 
   t0 = clock_type::now();
   result.windows = ctx.download<float>(x, std::size_t(B) * W * C);
+  poison_sample_for_tests(result.windows);
+  require_finite_sample(result.windows, W, C, ctx.device().name);
   const auto& windows = result.windows;
   for (int u = 0; u < n; ++u) {
     auto& out = result.utterances[u];

@@ -45,6 +45,7 @@ std::string save_build_log(const std::string& log, const std::string& log_dir) {
 
 Failure describe_failure(const std::exception& e, const std::string& log_dir) {
   if (dynamic_cast<const InputError*>(&e)) return {kExitInput, flatten(e.what())};
+  if (dynamic_cast<const NonFiniteSampleError*>(&e)) return {kExitNonFinite, flatten(e.what())};
   if (dynamic_cast<const DeviceMemoryError*>(&e)) return {kExitOutOfMemory, flatten(e.what())};
   if (dynamic_cast<const std::bad_alloc*>(&e))
     return {kExitOutOfMemory, "out of host memory (" + std::string(e.what()) + ")"};
