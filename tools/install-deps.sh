@@ -14,6 +14,7 @@ packages=(
   espeak-ng
   libopenblas0-pthread
   clang-14 libclang-rt-14-dev sox
+  oclgrind
 )
 
 missing=()

@@ -16,6 +16,7 @@ nlohmann::json to_json(const cl::DeviceInfo& d) {
           {"name", d.name},
           {"vendor", d.vendor},
           {"type", d.type_name()},
+          {"simulator", d.is_simulator()},
           {"compute_units", d.compute_units},
           {"clock_mhz", d.clock_mhz},
           {"global_mem_bytes", d.global_mem_bytes},
@@ -42,7 +43,8 @@ void print_text(const std::vector<cl::DeviceInfo>& devices) {
               << "\n"
               << "    platform      " << d.platform_name << " (" << d.platform_version << ")\n"
               << "    type          " << d.type_name() << ", " << d.compute_units
-              << " compute units @ " << d.clock_mhz << " MHz\n"
+              << " compute units @ " << d.clock_mhz << " MHz"
+              << (d.is_simulator() ? " (a simulator: used only when named)" : "") << "\n"
               << "    memory        global " << mib(d.global_mem_bytes) << " (max alloc "
               << mib(d.max_alloc_bytes) << "), local " << d.local_mem_bytes / 1024 << " KiB"
               << (d.local_mem_is_global ? " (emulated in global memory)" : "") << "\n"

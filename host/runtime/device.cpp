@@ -69,6 +69,12 @@ std::string DeviceInfo::type_name() const {
   return "other";
 }
 
+bool DeviceInfo::is_simulator() const {
+  // Oclgrind names its platform "Oclgrind" and its device "Oclgrind Simulator".
+  return lower(platform_name).find("oclgrind") != std::string::npos ||
+         lower(name).find("oclgrind") != std::string::npos;
+}
+
 std::string DeviceInfo::cache_key() const {
   return platform_name + " | " + name + " | " + driver_version;
 }
@@ -135,10 +141,15 @@ std::string device_spec_from_env() {
 DeviceInfo select_device(const std::vector<DeviceInfo>& devices, const std::string& requested) {
   const bool from_env = requested.empty() && !device_spec_from_env().empty();
   const std::string spec = requested.empty() ? device_spec_from_env() : requested;
-  if (spec.empty()) {
+  // Real hardware first: a simulator installed system-wide must not become the default.
+  std::vector<DeviceInfo> ranked;
+  for (int simulator = 0; simulator < 2; ++simulator)
     for (const auto& d : devices)
-      if (d.is_gpu()) return d;
-    return devices.front();
+      if (d.is_simulator() == (simulator == 1)) ranked.push_back(d);
+  if (spec.empty()) {
+    for (const auto& d : ranked)
+      if (d.is_gpu() && !d.is_simulator()) return d;
+    return ranked.front();  // real hardware before a simulator
   }
   const std::string origin = from_env ? "SIGCL_DEVICE" : "--device";
   int index = 0;
@@ -146,7 +157,7 @@ DeviceInfo select_device(const std::vector<DeviceInfo>& devices, const std::stri
     if (index < static_cast<int>(devices.size())) return devices[index];
   } else {
     const std::string want = lower(spec);
-    for (const auto& d : devices) {
+    for (const auto& d : ranked) {
       if ((want == "cpu" && d.is_cpu()) || (want == "gpu" && d.is_gpu())) return d;
     }
     if (want != "cpu" && want != "gpu") {

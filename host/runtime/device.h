@@ -31,6 +31,8 @@ struct DeviceInfo {
 
   bool is_cpu() const { return (type & CL_DEVICE_TYPE_CPU) != 0; }
   bool is_gpu() const { return (type & CL_DEVICE_TYPE_GPU) != 0; }
+  // A software simulator (Oclgrind reports itself as a GPU): never a default, only when named.
+  bool is_simulator() const;
   std::string type_name() const;
   // Stable across runs of one machine: used to key tuning caches.
   std::string cache_key() const;
@@ -40,7 +42,8 @@ struct DeviceInfo {
 std::vector<DeviceInfo> list_devices();
 
 // The selection rule: an index, "cpu"/"gpu", or a case-insensitive substring of the device or
-// platform name. Empty `spec` means SIGCL_DEVICE, else the first GPU, else the first device.
+// platform name. Empty `spec` means SIGCL_DEVICE, else the first GPU, else the first device,
+// simulators (is_simulator) last; "cpu"/"gpu" also prefer real hardware to a simulator.
 // Unknown specs throw InputError naming the request and listing what exists.
 DeviceInfo select_device(const std::vector<DeviceInfo>& devices, const std::string& spec);
 DeviceInfo select_device(const std::string& spec);
