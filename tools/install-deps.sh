@@ -17,6 +17,7 @@ packages=(
   openmpi-bin libopenmpi-dev
   python3-pytest ninja-build
   libcairo2-dev ffmpeg libtinygltf-dev libjs-three fonts-dejavu-core chromium blender python3-pil
+  oclgrind
 )
 
 missing=()
