@@ -33,5 +33,6 @@ SIGCL_FUZZ_TARGET(model) {
     fuzz::expect(t.data() != nullptr && t.numel() <= model_io::kMaxTensorElements, "model", "tensor storage");
   }
   fuzz::expect(total <= model_io::kMaxTotalTensorBytes, "model", "tensors over the total limit");
-  fuzz::expect(m.token_id("<pad>") == 0 && m.token_id("<unk>") == 1, "model", "PAD/UNK ids");
+  fuzz::expect(m.vocab.size() >= 2 && m.vocab[0] == "<pad>" && m.vocab[1] == "<unk>", "model",
+               "PAD/UNK ids");
 }

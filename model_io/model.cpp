@@ -114,11 +114,6 @@ const Tensor& Model::tensor(const std::string& name) const {
   return *it->second;
 }
 
-int Model::token_id(const std::string& word) const {
-  auto it = token_ids_.find(word);
-  return it == token_ids_.end() ? 1 : it->second;
-}
-
 Model load_model(const std::string& path) {
   Model m;
   m.path = path;
@@ -128,7 +123,6 @@ Model load_model(const std::string& path) {
   m.config = parse_config(m.metadata, path);
   m.vocab = parse_vocab(m.metadata, m.config, path);
   m.untrained = parse_untrained(m.metadata, path);
-  for (std::size_t i = 0; i < m.vocab.size(); ++i) m.token_ids_.emplace(m.vocab[i], static_cast<int>(i));
   check_signature(g, m.config, path);
 
   const auto specs = expected_tensors(m.config);

@@ -5,7 +5,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "model_io/config.h"
@@ -32,18 +31,14 @@ struct Model {
 
   // The tensor of that state_dict name (aliases resolved); InputError naming it if absent.
   const Tensor& tensor(const std::string& name) const;
-  bool has_tensor(const std::string& name) const { return tensors_.count(name) != 0; }
   // Named tensors (every expected state_dict entry, aliases counted once per name).
   std::size_t tensor_count() const { return tensors_.size(); }
   // Elements of the learned tensors (not pe, motion_mean, motion_std), per state_dict name.
   std::uint64_t parameter_count() const { return parameter_count_; }
-  // Vocabulary id of `word` (exact match), else 1 = UNK.
-  int token_id(const std::string& word) const;
 
  private:
   friend Model load_model(const std::string& path);
   std::map<std::string, std::shared_ptr<const Tensor>> tensors_;
-  std::unordered_map<std::string, int> token_ids_;
   std::uint64_t parameter_count_ = 0;
 };
 

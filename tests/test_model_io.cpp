@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "host/io/vocabulary.h"
 #include "model_io/model.h"
 #include "model_io/tensor_decode.h"
 #include "tests/support.h"
@@ -64,8 +65,9 @@ TEST_CASE("the tiny model loads with the config of tools/configs/tiny.json", "[m
 
   const std::vector<std::string> vocab = j["vocab"];
   CHECK(m.vocab == vocab);
-  CHECK(m.token_id("car") == static_cast<int>(std::find(vocab.begin(), vocab.end(), "car") - vocab.begin()));
-  CHECK(m.token_id("no-such-word") == 1);
+  const io::Vocabulary v(m.vocab);  // the tokeniser the product uses on the model's words
+  CHECK(v.id("Car,") == std::find(vocab.begin(), vocab.end(), "car") - vocab.begin());
+  CHECK(v.id("no-such-word") == 1);
 
   REQUIRE(m.audio_convs.size() == j["audio_convs"].size());
   int in_channels = 1;

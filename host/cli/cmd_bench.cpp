@@ -41,30 +41,34 @@ void add_bench_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "bench",
       "Throughput (FPS) versus DDIM steps on a synthetic request: one utterance of seeded noise "
-      "audio and random words, optionally with gesture tags. Defaults: --steps 1000,100,20 "
-      "--windows 1 --repeats 3 --budget 60 --profile-steps 20 (the paper config takes ~2-3 "
-      "minutes on a 2-core CPU)");
+      "audio and random words, optionally with gesture tags (with the defaults the paper config "
+      "takes ~2-3 minutes on a 2-core CPU)");
   cmd->add_option("--model,-m", o->bench.model, "ONNX model")->required();
-  cmd->add_option("--steps", o->bench.steps, "DDIM step counts, comma-separated (default 1000,100,20)")
-      ->delimiter(',');
+  cmd->add_option("--steps", o->bench.steps, "DDIM step counts, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
   auto* windows = cmd->add_option("--windows", o->bench.windows,
                                   "Double-Take windows of the utterance, comma-separated; one "
-                                  "measurement per entry (default 1)")
-                      ->delimiter(',');
+                                  "measurement per entry")
+                      ->delimiter(',')
+                      ->capture_default_str();
   auto* seconds =
       cmd->add_option("--seconds", o->bench.seconds, "Instead of --windows: this many seconds of speech")
           ->excludes(windows);
   cmd->add_option("--jmi-tags", o->bench.jmi_tags,
                   "Also measure every run with N gesture tags, interleaved, and report the "
-                  "ratio (default 0: no tags)");
-  cmd->add_option("--repeats", o->bench.repeats, "Timed runs per record (default 3)");
+                  "ratio (0: no tags)")
+      ->capture_default_str();
+  cmd->add_option("--repeats", o->bench.repeats, "Timed runs per record")->capture_default_str();
   cmd->add_option("--budget", o->bench.budget_seconds,
                   "Seconds per (windows, steps): fewer repeats when they would not fit, at least "
-                  "one (default 60)");
+                  "one")
+      ->capture_default_str();
   cmd->add_option("--profile-steps", o->bench.profile_steps,
-                  "Steps of the separate profiled run for the kernel breakdown, at most K "
-                  "(default 20)");
-  cmd->add_option("--seed", o->bench.seed, "Seed of the synthetic audio, words and noise (default 0)");
+                  "Steps of the separate profiled run for the kernel breakdown, at most K")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->bench.seed, "Seed of the synthetic audio, words and noise")
+      ->capture_default_str();
   cmd->add_option("--json", o->json, "Also write the results as JSON (format sigcl-bench-1)");
   add_device_option(*cmd, o->bench.device);
   cmd->add_flag("--quiet,-q", o->quiet, "No progress on stderr");

@@ -109,15 +109,19 @@ void add_generate_command(CLI::App& app) {
   cmd->add_option("--bvh", o->one.bvh, "Also write a BVH for Blender");
   cmd->add_option("--manifest", o->manifest, "JSON-lines batch: one utterance per line");
   cmd->add_option("--out-dir", o->out_dir, "Output folder for --manifest");
-  cmd->add_option("--steps", o->gen.steps, "DDIM steps (default 20)");
-  cmd->add_option("--eta", o->gen.eta, "DDIM eta (default 0: deterministic)");
-  cmd->add_option("--seed", o->gen.seed, "Noise seed (default 0)");
-  cmd->add_option("--jmi-mode", o->mode, "jmi (every step, default), post, all-joints, none");
-  cmd->add_option("--lambda", o->gen.lambda, "Injection strength λ_inj (default 0.65)");
-  cmd->add_option("--blend", o->gen.blend, "Ramp length B_blend in frames (default 10)");
-  cmd->add_option("--rho", o->gen.mask.rho, "Active-joint threshold ρ (default 0.2)");
-  cmd->add_option("--vmin", o->gen.mask.v_min, "Active-joint variance floor (default 1e-4)");
-  cmd->add_option("--depth", o->gen.mask.parent_depth, "Ancestors added per active joint (default 1)");
+  // Defaults are printed from the variables (capture_default_str), never written twice.
+  cmd->add_option("--steps", o->gen.steps, "DDIM steps")->capture_default_str();
+  cmd->add_option("--eta", o->gen.eta, "DDIM eta (0: deterministic)")->capture_default_str();
+  cmd->add_option("--seed", o->gen.seed, "Noise seed")->capture_default_str();
+  cmd->add_option("--jmi-mode", o->mode, "jmi (every step), post, all-joints, none")
+      ->capture_default_str();
+  cmd->add_option("--lambda", o->gen.lambda, "Injection strength λ_inj")->capture_default_str();
+  cmd->add_option("--blend", o->gen.blend, "Ramp length B_blend in frames")->capture_default_str();
+  cmd->add_option("--rho", o->gen.mask.rho, "Active-joint threshold ρ")->capture_default_str();
+  cmd->add_option("--vmin", o->gen.mask.v_min, "Active-joint variance floor")
+      ->capture_default_str();
+  cmd->add_option("--depth", o->gen.mask.parent_depth, "Ancestors added per active joint")
+      ->capture_default_str();
   cmd->add_option("--smplx-model", o->smplx_model,
                   "SMPLX_NEUTRAL.npz: BVH offsets from J_regressor·v_template");
   add_device_option(*cmd, o->device);

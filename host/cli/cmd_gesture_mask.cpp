@@ -59,9 +59,11 @@ void add_gesture_mask_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("gesture-mask", "Show the active-joint mask JMI computes for a gesture clip");
   cmd->add_option("clip", o->clip, "SMPL-X clip (.npz with poses [T,165] and mocap_frame_rate)")->required();
-  cmd->add_option("--rho", o->params.rho, "Active when the variance is at least rho x the largest (default 0.2)");
-  cmd->add_option("--vmin", o->params.v_min, "... and at least this (default 1e-4)");
-  cmd->add_option("--depth", o->params.parent_depth, "Ancestors added per active joint (default 1)");
+  cmd->add_option("--rho", o->params.rho, "Active when the variance is at least rho x the largest")
+      ->capture_default_str();
+  cmd->add_option("--vmin", o->params.v_min, "... and at least this")->capture_default_str();
+  cmd->add_option("--depth", o->params.parent_depth, "Ancestors added per active joint")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print JSON instead of text");
   cmd->callback([o] { run(*o); });
 }

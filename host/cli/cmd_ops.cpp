@@ -106,7 +106,8 @@ void add_ops_command(CLI::App& app) {
     cmd->add_option("--op", opts->only, "Only this op (repeatable)");
   }
   perf->add_flag("--json", opts->json, "Print JSON records instead of a table");
-  perf->add_option("--min-seconds", opts->min_seconds, "Timing budget per case (default 0.3)");
+  perf->add_option("--min-seconds", opts->min_seconds, "Timing budget per case")
+      ->capture_default_str();
   test->callback([opts] { run_tests(*opts); });
   perf->callback([opts] { run_perf(*opts); });
 }

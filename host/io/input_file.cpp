@@ -82,11 +82,4 @@ std::string number_text(double v) {
   return buf;
 }
 
-int line_of(std::string_view text, std::size_t offset) {
-  int line = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i)
-    if (text[i] == '\n') ++line;
-  return line;
-}
-
 }  // namespace sigcl::io

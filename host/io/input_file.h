@@ -33,7 +33,4 @@ std::string quoted(std::string_view text, std::size_t max_chars = 40);
 // A number for a message: up to 6 significant digits, no trailing zeros ("0.5", "3605", "nan").
 std::string number_text(double v);
 
-// Line number (1-based) of byte `offset` in `text`.
-int line_of(std::string_view text, std::size_t offset);
-
 }  // namespace sigcl::io

@@ -7,14 +7,18 @@
 
 namespace sigcl::jmi {
 
+// The paper's defaults (docs/design.md#jmi); every other default refers to these.
+constexpr float kDefaultLambda = 0.65f;  // λ_inj
+constexpr int kDefaultBlend = 10;        // B_blend, frames
+
 struct TagRequest {
   int utterance = 0;
   int clip = 0;             // index into the request's clips
   int clip_frames = 0;      // N_m
   double word_start = 0;    // seconds (s_k); a tag given by time uses start = end = t
   double word_end = 0;      // seconds (e_k)
-  float lambda = 0.65f;     // λ_inj
-  int blend = 10;           // B_blend
+  float lambda = kDefaultLambda;
+  int blend = kDefaultBlend;
   int id = 0;               // the caller's name for the tag (e.g. its index in the utterance)
 };
 

@@ -29,12 +29,13 @@ struct UtteranceFiles {
 
 struct GenerateOptions {
   std::string bank;  // gesture bank folder (needed when any utterance has tags)
-  int steps = 20;
+  // As Request's (pipeline.h), which they fill.
+  int steps = sampler::kDefaultSteps;
   double eta = 0;
   std::uint64_t seed = 0;
   JmiMode mode = JmiMode::jmi;
-  float lambda = 0.65f;
-  int blend = 10;
+  float lambda = jmi::kDefaultLambda;
+  int blend = jmi::kDefaultBlend;
   jmi::ActiveMaskParams mask;  // for clips without a manual mask
 };
 

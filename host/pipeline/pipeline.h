@@ -44,12 +44,12 @@ struct Utterance {
 struct Request {
   std::vector<Utterance> utterances;
   std::vector<Gesture> gestures;
-  int steps = 20;  // K
+  int steps = sampler::kDefaultSteps;  // K
   double eta = 0;
   std::uint64_t seed = 0;
   JmiMode mode = JmiMode::jmi;
-  float lambda = 0.65f;  // λ_inj
-  int blend = 10;        // B_blend
+  float lambda = jmi::kDefaultLambda;  // λ_inj
+  int blend = jmi::kDefaultBlend;       // B_blend
 };
 
 struct Timings {

@@ -13,6 +13,8 @@
 namespace sigcl::sampler {
 
 enum class JmiMode { jmi, post, all_joints, none };
+
+constexpr int kDefaultSteps = 20;  // DDIM steps K when the caller gives none
 const char* jmi_mode_name(JmiMode mode);
 // "jmi", "post", "all-joints" or "none"; anything else throws InputError.
 JmiMode parse_jmi_mode(const std::string& name);
