@@ -32,7 +32,7 @@ struct Reader {
   // `value` is cut and its control characters escaped: a hostile file's metadata is shown, not
   // pasted, so the message stays one short line.
   [[noreturn]] void bad(const std::string& key, const std::string& value, const std::string& expected) const {
-    const std::string shown = io::quoted(value, 60);
+    const std::string shown = quoted(value, 60);
     refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is '" + shown.substr(1, shown.size() - 2) +
                      "', expected " + expected);
   }

@@ -3,12 +3,12 @@
 #include <string>
 
 #include "host/common/error.h"
-#include "host/io/input_file.h"
+#include "host/common/message.h"
 
 namespace sigcl::model_io {
 
 [[noreturn]] inline void refuse(const std::string& path, const std::string& what) {
-  throw InputError(io::one_line(path + ": " + what));  // names from the file may hold newlines
+  throw InputError(one_line(path + ": " + what));  // names from the file may hold newlines
 }
 
 }  // namespace sigcl::model_io

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "host/common/error.h"
-#include "host/io/input_file.h"
+#include "host/common/message.h"
 
 namespace sigcl::jmi {
 namespace {
@@ -34,9 +34,9 @@ std::array<double, motion::kJoints> joint_variances(const std::vector<float>& ro
 int ActiveMask::count() const { return static_cast<int>(std::count(active.begin(), active.end(), true)); }
 
 void validate(const ActiveMaskParams& p) {
-  if (!(p.rho >= 0 && p.rho <= 1)) throw InputError("rho must be in [0, 1], got " + io::number_text(p.rho));
+  if (!(p.rho >= 0 && p.rho <= 1)) throw InputError("rho must be in [0, 1], got " + number_text(p.rho));
   if (!(p.v_min >= 0) || !std::isfinite(p.v_min))
-    throw InputError("v_min must be a finite number >= 0, got " + io::number_text(p.v_min));
+    throw InputError("v_min must be a finite number >= 0, got " + number_text(p.v_min));
   if (p.parent_depth < 0) throw InputError("parent depth must be >= 0, got " + std::to_string(p.parent_depth));
 }
 

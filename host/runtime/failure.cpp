@@ -8,7 +8,7 @@
 #include <new>
 
 #include "host/common/error.h"
-#include "host/io/input_file.h"
+#include "host/common/message.h"
 #include "host/runtime/cl_check.h"
 
 namespace sigcl::cl {
@@ -24,7 +24,7 @@ std::string flatten(const std::string& text) {
     if (!line.empty()) joined += (joined.empty() ? "" : "; ") + line;
     at = end + 1;
   }
-  return io::one_line(joined);
+  return one_line(joined);
 }
 
 std::string save_build_log(const std::string& log, const std::string& log_dir) {
