@@ -223,6 +223,11 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
     files.add(pu.files.out, io::beat2_npz(track).to_bytes());
     if (!pu.files.bvh.empty()) files.add(pu.files.bvh, io::format_bvh(skeleton, track, motion::kFps));
 
+    // Placements come in application order; tag.id is the tag's index in the utterance.
+    std::vector<const jmi::Placement*> placement_of(pu.injected.size(), nullptr);
+    for (const auto& pl : out.placements)
+      if (pl.tag.id >= 0 && std::size_t(pl.tag.id) < placement_of.size())
+        placement_of[pl.tag.id] = &pl;
     nlohmann::json gestures = nlohmann::json::array();
     for (std::size_t i = 0; i < pu.injected.size(); ++i) {
       const auto& inj = pu.injected[i];
@@ -236,12 +241,10 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
         g["word_index"] = *inj.word_index;
         g["word"] = inj.word;
       }
-      for (const auto& pl : out.placements) {
-        if (pl.tag.id != static_cast<int>(i)) continue;
-        g["frames"] = {pl.begin, pl.end};
-        g["clip_start_frame"] = pl.s_star;
-        g["applied"] = !pl.empty() && info.options.mode != JmiMode::none && !inj.empty_mask;
-        break;
+      if (const jmi::Placement* pl = placement_of[i]) {
+        g["frames"] = {pl->begin, pl->end};
+        g["clip_start_frame"] = pl->s_star;
+        g["applied"] = !pl->empty() && info.options.mode != JmiMode::none && !inj.empty_mask;
       }
       if (inj.empty_mask) g["warning"] = "empty active mask: nothing injected";
       gestures.push_back(g);
