@@ -51,8 +51,10 @@ void run_generate_scaled(const ScaledGenerate& g,
   const std::vector<std::string> gathered = world.gather_to_root(report);
   if (world.rank() != 0) return;
   std::vector<nlohmann::json> reports;
-  for (const auto& bytes : gathered)
-    reports.push_back(nlohmann::json::parse(bytes, nullptr, /*allow_exceptions=*/false));
+  for (const auto& bytes : gathered) {
+    nlohmann::json r = nlohmann::json::parse(bytes, nullptr, /*allow_exceptions=*/false);
+    reports.push_back(r.is_discarded() ? nlohmann::json() : r);  // unreadable: "no report"
+  }
   nlohmann::json combined = pipeline::combine_reports(reports, files, info);
   if (!g.shard.empty()) {
     // Positions outside this shard are another process's: not missing here.

@@ -184,11 +184,13 @@ MultiDevicePipeline::MultiDevicePipeline(const std::vector<cl::DeviceInfo>& devi
       w.pipe->run(calibration_request(w.pipe->config()));  // builds the kernels; not timed
     });
   }
-  // The fastest of a few runs, the devices taking turns: a loaded machine only ever adds time,
-  // and load that comes and goes then touches every device alike.
-  for (std::size_t d = 0; d < speeds.size(); ++d) workers_[d]->share.speed = speeds[d];
+  // The fastest of a few runs, the devices taking turns in a serpentine order (0 1, 1 0, 0 1):
+  // a loaded machine only ever adds time, load that comes and goes touches every device alike,
+  // and each device has a run that follows its own. (Two PoCL devices share the same cores:
+  // under load their figures still differed up to 4x here, in either order.)
   for (int i = 0; speeds.empty() && i < kCalibrationRuns; ++i)
-    for (std::size_t d = 0; d < devices.size(); ++d)
+    for (std::size_t k = 0; k < devices.size(); ++k) {
+      const std::size_t d = i % 2 == 0 ? k : devices.size() - 1 - k;
       guard(d, [&](Worker& w) {
         const Request probe = calibration_request(w.pipe->config());
         const auto t0 = clock_type::now();
@@ -197,6 +199,7 @@ MultiDevicePipeline::MultiDevicePipeline(const std::vector<cl::DeviceInfo>& devi
         if (i == 0 || t < w.share.calibration_seconds) w.share.calibration_seconds = t;
         w.share.speed = 1.0 / std::max(w.share.calibration_seconds, 1e-9);
       });
+    }
   bool any = false;
   for (const auto& w : workers_) any |= w->alive();
   if (!any) {
