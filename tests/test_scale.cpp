@@ -275,6 +275,8 @@ TEST_CASE("multi-device: a device failing mid-request hands its utterances to th
         },
         {1.0, 1.0});
     const auto result = multi.run(r);
+    for (const auto& f : result.failed) UNSCOPED_INFO(f);
+    for (const auto& d : result.devices) UNSCOPED_INFO("device error: " << d.error);
     CHECK(result.failed.empty());
     CHECK_THAT(result.devices[1].error, Catch::Contains("device lost"));
     CHECK(result.devices[1].utterances.empty());

@@ -184,7 +184,8 @@ MultiDevicePipeline::MultiDevicePipeline(const std::vector<cl::DeviceInfo>& devi
       w.pipe->run(calibration_request(w.pipe->config()));  // builds the kernels; not timed
     });
   }
-  // The fastest of a few runs, the devices taking turns in a serpentine order (0 1, 1 0, 0 1):
+  for (std::size_t d = 0; d < speeds.size(); ++d) workers_[d]->share.speed = speeds[d];
+  // Else the fastest of a few runs, the devices taking turns in a serpentine order (0 1, 1 0, 0 1):
   // a loaded machine only ever adds time, load that comes and goes touches every device alike,
   // and each device has a run that follows its own. (Two PoCL devices share the same cores:
   // under load their figures still differed up to 4x here, in either order.)
