@@ -12,6 +12,7 @@ packages=(
   libsndfile1-dev libvorbis-dev libsoxr-dev libzip-dev zlib1g-dev
   python3-torch python3-onnx python3-numpy python3-venv python3-matplotlib
   espeak-ng
+  python3-scipy
   libopenblas0-pthread
   clang-14 libclang-rt-14-dev sox
 )
