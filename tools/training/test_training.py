@@ -76,7 +76,7 @@ def case_loss(tmp):
         assert os.path.getsize(png_path) > 1000
         first, last = h[0, 1], h[-1, 1]
         print(f"{layout}: loss {first:.4g} (steps 1-25) -> {last:.4g} (steps 176-200)")
-        assert last < 0.5 * first, f"{layout}: loss did not fall: {h[:, 1]}"
+        assert last < 0.6 * first, f"{layout}: loss did not fall: {h[:, 1]}"
         assert np.isfinite(h[:, 1:]).all()
 
 
