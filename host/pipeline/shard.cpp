@@ -78,9 +78,9 @@ bool outputs_complete(const UtteranceFiles& f, const RunInfo& info, std::uint32_
       same("utterance_id", utterance_id) && same("jmi_mode", sampler::jmi_mode_name(o.mode)) &&
       same("lambda", std::round(double(o.lambda) * 1e6) / 1e6) && same("blend", o.blend);
   if (!settings || !s.contains("outputs") || !s["outputs"].is_object()) return false;
-  const nlohmann::json want_outputs = {{"npz", f.out}, {"bvh", f.bvh}};
+  const nlohmann::json want_outputs = {{"npz", f.out}, {"bvh", f.bvh}, {"gltf", f.gltf}};
   if (s["outputs"] != want_outputs) return false;
-  for (const std::string& p : {f.out, f.bvh})
+  for (const std::string& p : {f.out, f.bvh, f.gltf})
     if (!p.empty() && !std::filesystem::is_regular_file(p, ec)) return false;
   return true;
 }
