@@ -141,6 +141,21 @@ const model_io::Model& weights_fit(cl::Context& ctx, const model_io::Model& mode
   return model;
 }
 
+// Every gesture clip in model units, (rot6d − mean) / std over the first 6J channels: once per
+// request, shared by all of its device batches.
+std::vector<std::vector<float>> normalized_clips(const Request& r, const std::vector<float>& mean,
+                                                 const std::vector<float>& stdev) {
+  std::vector<std::vector<float>> out;
+  for (const auto& gs : r.gestures) {
+    std::vector<float>& g_norm = out.emplace_back(gs.rot6d.size());
+    for (std::size_t i = 0; i < g_norm.size(); ++i) {
+      const std::size_t c = i % motion::kRotChannels;
+      g_norm[i] = (gs.rot6d[i] - mean[c]) / stdev[c];
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(cl::Context& ctx, const model_io::Model& model)
@@ -179,8 +194,10 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
           : 0;
   const BatchPlan memory = plan_device_batches(cfg, r.steps, loads, shared_jmi, weights_bytes_,
                                                device_budget(denoiser_.context().device()));
+  const auto clips = tagged && r.mode != JmiMode::none ? normalized_clips(r, mean_, std_)
+                                                       : std::vector<std::vector<float>>{};
   if (memory.batches.size() == 1) {
-    Result result = run_batch(r, memory.batches[0], progress);
+    Result result = run_batch(r, clips, memory.batches[0], progress);
     result.device_peak_bytes = memory.peak_bytes;
     return result;
   }
@@ -198,7 +215,7 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
   for (int b = 0; b < result.device_batches; ++b) {
     std::function<void(int, int)> step;
     if (progress) step = [&progress, b, total, k = r.steps](int done, int) { progress(b * k + done, total); };
-    Result part = run_batch(r, memory.batches[b], step);
+    Result part = run_batch(r, clips, memory.batches[b], step);
     for (std::size_t i = 0; i < memory.batches[b].size(); ++i)
       result.utterances[memory.batches[b][i]] = std::move(part.utterances[i]);
     result.windows.insert(result.windows.end(), part.windows.begin(), part.windows.end());
@@ -210,7 +227,8 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
   return result;
 }
 
-Result Pipeline::run_batch(const Request& r, const std::vector<int>& sel,
+Result Pipeline::run_batch(const Request& r, const std::vector<std::vector<float>>& clips,
+                           const std::vector<int>& sel,
                            const std::function<void(int, int)>& progress) const {
   const auto& cfg = config();
   cl::Context& ctx = denoiser_.context();
@@ -256,21 +274,17 @@ Result Pipeline::run_batch(const Request& r, const std::vector<int>& sel,
     const int shared_mask = r.mode == JmiMode::all_joints ? builder.add_mask(all_joints) : -1;
     for (std::size_t g = 0; g < r.gestures.size(); ++g) {
       const auto& gs = r.gestures[g];
-      std::vector<float> g_norm(gs.rot6d.size());
-      for (std::size_t i = 0; i < g_norm.size(); ++i) {
-        const std::size_t c = i % motion::kRotChannels;
-        g_norm[i] = (gs.rot6d[i] - mean_[c]) / std_[c];
-      }
-      clip_of[g] = builder.add_clip(g_norm, gs.frames, r.blend);
+      clip_of[g] = builder.add_clip(clips[g], gs.frames, r.blend);
       mask_of[g] = shared_mask >= 0
                        ? shared_mask
                        : builder.add_mask(std::vector<float>(gs.mask.begin(), gs.mask.end()));
     }
-    for (const auto& p : placements)
-      for (int b = 0; b < B; ++b)
-        if (plan.slots[b].utterance == p.tag.utterance)
-          builder.add_tag(b, plan.slots[b].start, lengths[p.tag.utterance], p.s_star, p.e_star,
-                          clip_of[p.tag.clip], mask_of[p.tag.clip], p.tag.lambda);
+    for (const auto& p : placements) {
+      const int u = p.tag.utterance, first = plan.first_slot[u];
+      for (int b = first; b < first + plan.window_count[u]; ++b)  // the utterance's windows
+        builder.add_tag(b, plan.slots[b].start, lengths[u], p.s_star, p.e_star,
+                        clip_of[p.tag.clip], mask_of[p.tag.clip], p.tag.lambda);
+    }
     jmi_plan = std::make_unique<ops::JmiDevicePlan>(ops::upload_jmi_plan(ctx, builder.build()));
   }
 

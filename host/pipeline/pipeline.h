@@ -101,7 +101,9 @@ class Pipeline {
 
  private:
   Pipeline(cl::Context& ctx, const model_io::Model& model, std::size_t memory_before);
-  Result run_batch(const Request& request, const std::vector<int>& utterances,
+  // `clips`: the request's gestures normalised once (empty when nothing is injected).
+  Result run_batch(const Request& request, const std::vector<std::vector<float>>& clips,
+                   const std::vector<int>& utterances,
                    const std::function<void(int, int)>& progress) const;
 
   std::vector<float> mean_, std_;  // motion_mean / motion_std on the host, for JMI clips and output
