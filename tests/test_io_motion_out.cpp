@@ -6,6 +6,7 @@
 #include "host/io/motion_out.h"
 #include "host/io/npz.h"
 #include "host/io/smplx_clip.h"
+#include "host/io/smplx_model.h"
 #include "host/motion/rest_skeleton.h"
 #include "host/motion/rotation.h"
 #include "tests/support.h"

@@ -7,6 +7,7 @@
 
 #include "host/cli/commands.h"
 #include "host/common/error.h"
+#include "host/io/smplx_model.h"
 #include "host/pipeline/generate.h"
 #include "host/pipeline/manifest.h"
 
@@ -67,7 +68,7 @@ void run(Options& o) {
   for (const auto& w : prepared.warnings) std::fprintf(stderr, "sigcl: warning: %s\n", w.c_str());
   const motion::RestSkeleton skeleton = o.smplx_model.empty()
                                             ? motion::neutral_rest_skeleton()
-                                            : motion::load_smplx_model_skeleton(o.smplx_model);
+                                            : io::load_smplx_model_skeleton(o.smplx_model);
   const cl::DeviceInfo dev = cl::select_device(o.device);
   if (model.untrained)
     progress.note("model " + o.model + " is UNTRAINED (random weights): the motion shows the "

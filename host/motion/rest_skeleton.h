@@ -19,10 +19,6 @@ struct RestSkeleton {
 RestSkeleton parse_rest_skeleton_csv(const std::string& text, const std::string& origin);
 // The compiled-in neutral table (see the source notes in data/smplx_neutral_joints.csv).
 const RestSkeleton& neutral_rest_skeleton();
-
-// Joints = J_regressor · v_template of an SMPL-X model .npz (e.g. SMPLX_NEUTRAL.npz): the
-// regressor's first 55 rows. `bytes` is the whole file.
-RestSkeleton rest_skeleton_from_smplx_model(std::string bytes, const std::string& origin);
-RestSkeleton load_smplx_model_skeleton(const std::string& path);
+// A user's SMPL-X model file: host/io/smplx_model.h.
 
 }  // namespace sigcl::motion
