@@ -17,6 +17,7 @@ struct GemmSpec {
   bool residual = false;
   bool strided = false;  // offsets and leading dimensions wider than the matrices
   int check_rows = 0;    // > 0: compare only this many rows spread over M (giant shapes)
+  std::optional<GemmTiledConfig> tiled = std::nullopt;  // with variant tiled: this geometry
 };
 
 struct Layout {
@@ -40,6 +41,7 @@ std::string shape_of(const GemmSpec& s) {
   if (s.act != Activation::none) t += " " + act_name(s.act);
   if (s.residual) t += " +res";
   if (s.strided) t += " strided";
+  if (s.tiled) t += " " + s.tiled->name();
   return t;
 }
 
@@ -65,6 +67,7 @@ struct GemmFixture {
     y_init.assign(lay.y_off + std::size_t(s.M) * lay.ldy, 12345.0f);
     PrepareOptions opt;
     opt.variant = s.variant;
+    opt.tiled = s.tiled;
     layer = prepare_linear(ctx, W.data(), b.data(), s.N, s.K, opt);
     dx = ctx.upload(x);
     dy = ctx.upload(y_init);
@@ -152,6 +155,16 @@ std::vector<OpCase> gemm_cases() {
     cases.push_back(make_case({1579, 129, 67, v, A::none, false, false}));
     cases.push_back(make_case({5, 1, 1, v, A::none, true, false}));
     cases.push_back(make_case({13, 33, 600, v, A::gelu, true, true}));
+  }
+  // Every geometry of the tiled kernel's search space (gemm_tiled_config.h) over the same
+  // edges: M = 1 and N, K below one tile; M, N, K not multiples of any tile or K step.
+  for (const auto& t : gemm_tiled_configs()) {
+    const auto v = GemmVariant::tiled;
+    cases.push_back(make_case({1, 77, 45, v, A::silu, false, true, 0, t}));
+    cases.push_back(make_case({197, 77, 45, v, A::gelu, true, true, 0, t}));
+    cases.push_back(make_case({131, 129, 67, v, A::none, false, false, 0, t}));
+    cases.push_back(make_case({5, 1, 1, v, A::none, true, false, 0, t}));
+    cases.push_back(make_case({13, 33, 70, v, A::gelu, true, true, 0, t}));
   }
   // The transformer layer (DESIGN §2, paper config) on 8 windows of 197 tokens: each candidate
   // and the tuned choice. Their tests compare 64 rows spread over M.

@@ -85,11 +85,17 @@ PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, in
       throw InputError(std::string("GEMM variant ") + variant_name(*forced) +
                        " cannot run on " + ctx.device().name);
     layer.variant.fill(*forced);
+    if (const auto& geometry = options.tiled) {
+      if (*forced != GemmVariant::tiled || !geometry->valid())
+        throw InputError("prepare_linear: tiled geometry " + geometry->name() +
+                         " needs variant tiled and a valid geometry");
+      layer.tiled.fill(GemmTiledConfig(*geometry));
+    }
   } else {
     // Tuning needs every layout; afterwards only the winners' stay.
     layer.panels = ctx.upload(pack_panels(W, N, K, layer.panel_width));
     layer.plain = ctx.upload(std::vector<float>(W, W + std::size_t(N) * K));
-    layer.variant = detail::tune_linear(ctx, layer, options.cache);
+    detail::tune_linear(ctx, layer, options.cache);
   }
   if (!uses(layer, GemmVariant::cpu))
     layer.panels.reset();

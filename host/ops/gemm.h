@@ -12,7 +12,8 @@
 // device and (N, K) — from the tuning cache (tuning_cache.h), else by measuring them once — and
 // keeps only the weight layouts the winners read. Candidates:
 //   cpu      register-blocked kernel for CPUs (kernels/gemm_cpu.cl), W packed in 32-column panels
-//   tiled    local-memory tiled kernel for GPUs (kernels/gemm_tiled.cl), W as given
+//   tiled    tiled kernel for GPUs (kernels/gemm_tiled.cl), W as given; its geometry
+//            (gemm_tiled_config.h) is tuned too, over a handful of configurations
 //   clblast  clblast::Gemm (row-major, B transposed) + a bias/activation/residual kernel
 // SIGCL_GEMM_VARIANT=cpu|tiled|clblast (or PrepareOptions::variant) forces one candidate for
 // every M and skips tuning.
@@ -23,6 +24,7 @@
 #include <optional>
 #include <string>
 
+#include "host/ops/gemm_tiled_config.h"
 #include "host/ops/gemm_view.h"
 #include "host/runtime/context.h"
 
@@ -58,6 +60,7 @@ struct LinearArgs {
 struct PackedLinear {
   int N = 0, K = 0;
   std::array<GemmVariant, kGemmBuckets> variant{};  // the choice per M bucket
+  std::array<GemmTiledConfig, kGemmBuckets> tiled{};  // the tiled geometry per M bucket
   int panel_width = 32;  // output columns per packed panel (cpu)
   cl::Buffer panels;  // [ceil(N/panel_width)][K][panel_width], zero past N (cpu)
   cl::Buffer plain;   // [N][K] as given (tiled, clblast)
@@ -68,6 +71,8 @@ struct PackedLinear {
 struct PrepareOptions {
   std::optional<GemmVariant> variant;  // force one candidate (else SIGCL_GEMM_VARIANT, else tune)
   TuningCache* cache = nullptr;        // nullptr: TuningCache::shared()
+  // With variant = tiled: this geometry for every M (else the default one).
+  std::optional<GemmTiledConfig> tiled;
 };
 
 // W [N, K] row-major, b [N] (or nullptr): uploads the layouts the chosen variants need.

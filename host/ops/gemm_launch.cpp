@@ -6,13 +6,12 @@
 #include <clblast.h>
 
 #include "host/common/error.h"
+#include "host/ops/launch.h"
 
 namespace sigcl::ops::detail {
 namespace {
 
 constexpr int kCpuRows = 12;     // GEMM_MR: rows per register tile
-constexpr int kTiledEdge = 64;   // Y tile edge of gemm_tiled.cl
-constexpr int kTiledLocal = 16;  // its work-group edge
 
 // Leading dimensions resolved (0 = dense) and the residual's buffer or a null handle.
 struct Views {
@@ -82,14 +81,19 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
 }
 
 void launch_gemm_tiled(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a) {
+  launch_gemm_tiled(ctx, layer, a, layer.tiled[gemm_bucket(a.M)]);
+}
+
+void launch_gemm_tiled(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a,
+                       const GemmTiledConfig& c) {
   const Views v = resolve(layer, a);
-  cl::Kernel& k = ctx.cached_kernel("gemm_tiled.cl", "gemm_tiled");
+  cl::Kernel& k = ctx.cached_kernel("gemm_tiled.cl", "gemm_tiled", c.options());
   k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.plain, layer.bias, v.y, v.y_off, v.ldy,
          v.r, v.r_off, v.ldr, int(a.act));
-  // 64 × 64 outputs per 16 × 16 work-group (kernels/gemm_tiled.cl).
-  const std::size_t gx = (layer.N + kTiledEdge - 1) / kTiledEdge * kTiledLocal;
-  const std::size_t gy = (a.M + kTiledEdge - 1) / kTiledEdge * kTiledLocal;
-  ctx.launch(k, cl::Range(gx, gy), cl::Range(kTiledLocal, kTiledLocal), "gemm_tiled");
+  // An mwg × nwg tile of Y per (ndimc, mdimc) work-group.
+  const std::size_t gx = std::size_t((layer.N + c.nwg - 1) / c.nwg) * c.ndimc;
+  const std::size_t gy = std::size_t((a.M + c.mwg - 1) / c.mwg) * c.mdimc;
+  launch_checked(ctx, k, cl::Range(gx, gy), cl::Range(c.ndimc, c.mdimc), "gemm_tiled");
 }
 
 void launch_gemm_clblast(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a) {
@@ -112,10 +116,7 @@ void launch_gemm_clblast(cl::Context& ctx, const PackedLinear& layer, const Line
 }
 
 bool gemm_variant_supported(const cl::DeviceInfo& device, GemmVariant v) {
-  if (v != GemmVariant::tiled) return true;
-  const std::size_t local_bytes = 2 * 16 * (kTiledEdge + 1) * sizeof(float);
-  return device.max_work_group_size >= std::size_t(kTiledLocal * kTiledLocal) &&
-         device.local_mem_bytes >= local_bytes;
+  return v != GemmVariant::tiled || !gemm_tiled_search_space(device).empty();
 }
 
 }  // namespace sigcl::ops::detail

@@ -5,7 +5,10 @@
 namespace sigcl::ops::detail {
 
 void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a);
+// With the layer's tiled geometry for a.M, or a given one (the tuner's candidates).
 void launch_gemm_tiled(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a);
+void launch_gemm_tiled(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a,
+                       const GemmTiledConfig& config);
 void launch_gemm_clblast(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a);
 
 // Whether a candidate can run on this device at all (work-group and local-memory limits).

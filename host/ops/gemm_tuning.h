@@ -8,13 +8,16 @@
 namespace sigcl::ops::detail {
 
 // Bump when a kernel changes enough to invalidate earlier decisions.
-constexpr const char* kGemmTuningVersion = "gemm.v1";
+constexpr const char* kGemmTuningVersion = "gemm.v2";
 
-// The cache key of one shape class, e.g. "gemm.v1 n=1536 k=512 m>512".
+// The cache key of one shape class, e.g. "gemm.v2 n=1536 k=512 m>512".
 std::string gemm_tuning_key(int N, int K, int bucket);
 
-// `layer` holds every layout. Returns the winner per bucket, measuring cache misses only.
-std::array<GemmVariant, kGemmBuckets> tune_linear(cl::Context& ctx, const PackedLinear& layer,
-                                                  TuningCache* cache);
+// `layer` holds every layout. Sets its variant and tiled geometry per bucket, measuring cache
+// misses only: every candidate, the tiled kernel once per geometry of the search space (in
+// the largest bucket screened at the middle bucket's M, the fastest timed in full). An
+// entry is {"variant": "tiled", "tiled": "64x64x16/16x16/v1/local", "m": 1576,
+// "seconds": {"cpu": …, "tiled 64x64x16/16x16/v1/local": …, …}} ("tiled" only for tiled).
+void tune_linear(cl::Context& ctx, PackedLinear& layer, TuningCache* cache);
 
 }  // namespace sigcl::ops::detail

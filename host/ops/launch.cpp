@@ -31,17 +31,33 @@ namespace {
 
 }  // namespace
 
+std::array<std::size_t, 3> max_work_item_sizes(const cl::DeviceInfo& device) {
+  cl_uint dims = 0;
+  SIGCL_CL(clGetDeviceInfo(device.id, CL_DEVICE_MAX_WORK_ITEM_DIMENSIONS, sizeof(dims), &dims,
+                           nullptr));
+  std::vector<std::size_t> sizes(dims);
+  SIGCL_CL(clGetDeviceInfo(device.id, CL_DEVICE_MAX_WORK_ITEM_SIZES, dims * sizeof(std::size_t),
+                           sizes.data(), nullptr));
+  std::array<std::size_t, 3> out{1, 1, 1};
+  for (cl_uint d = 0; d < dims && d < 3; ++d) out[d] = sizes[d];
+  return out;
+}
+
+bool fits_device(const cl::DeviceInfo& device, const std::array<std::size_t, 3>& local,
+                 std::size_t local_bytes) {
+  const auto sizes = max_work_item_sizes(device);
+  for (int d = 0; d < 3; ++d)
+    if (local[d] > sizes[d]) return false;
+  return local[0] * local[1] * local[2] <= device.max_work_group_size &&
+         local_bytes <= device.local_mem_bytes;
+}
+
 void check_launch_limits(const cl::Context& ctx, const cl::Kernel& k, const cl::Range& local) {
   const cl_device_id dev = ctx.device().id;
   std::size_t items = 1;
   for (cl_uint d = 0; d < local.dims; ++d) items *= local.v[d];
-  cl_uint dims = 0;
-  SIGCL_CL(clGetDeviceInfo(dev, CL_DEVICE_MAX_WORK_ITEM_DIMENSIONS, sizeof(dims), &dims,
-                                 nullptr));
-  std::vector<std::size_t> item_sizes(dims);
-  SIGCL_CL(clGetDeviceInfo(dev, CL_DEVICE_MAX_WORK_ITEM_SIZES,
-                                 dims * sizeof(std::size_t), item_sizes.data(), nullptr));
-  for (cl_uint d = 0; d < local.dims && d < dims; ++d)
+  const auto item_sizes = max_work_item_sizes(ctx.device());
+  for (cl_uint d = 0; d < local.dims; ++d)
     if (local.v[d] > item_sizes[d])
       over_limit(k, "local size[" + std::to_string(d) + "]", local.v[d],
                  "CL_DEVICE_MAX_WORK_ITEM_SIZES[" + std::to_string(d) + "]", item_sizes[d]);
@@ -50,10 +66,10 @@ void check_launch_limits(const cl::Context& ctx, const cl::Kernel& k, const cl::
                ctx.device().max_work_group_size);
   std::size_t kernel_max = 0;
   cl_ulong local_bytes = 0;
-  SIGCL_CL(clGetKernelWorkGroupInfo(k.get(), dev, CL_KERNEL_WORK_GROUP_SIZE,
-                                          sizeof(kernel_max), &kernel_max, nullptr));
-  SIGCL_CL(clGetKernelWorkGroupInfo(k.get(), dev, CL_KERNEL_LOCAL_MEM_SIZE,
-                                          sizeof(local_bytes), &local_bytes, nullptr));
+  SIGCL_CL(clGetKernelWorkGroupInfo(k.get(), dev, CL_KERNEL_WORK_GROUP_SIZE, sizeof(kernel_max),
+                                    &kernel_max, nullptr));
+  SIGCL_CL(clGetKernelWorkGroupInfo(k.get(), dev, CL_KERNEL_LOCAL_MEM_SIZE, sizeof(local_bytes),
+                                    &local_bytes, nullptr));
   if (items > kernel_max)
     over_limit(k, "work-group size", items, "CL_KERNEL_WORK_GROUP_SIZE", kernel_max);
   if (local_bytes > ctx.device().local_mem_bytes)

@@ -3,6 +3,7 @@
 //
 // Dimension 0 of every launch here is the contiguous one (columns of a row, elements of a
 // window): PoCL vectorises its work-item loop along dimension 0, and GPUs coalesce along it.
+#include <array>
 #include <cstddef>
 #include <string>
 
@@ -18,6 +19,13 @@ std::size_t contiguous_local(std::size_t n);
 // A (cols, rows[, planes]) launch with local (contiguous_local(cols), 1, 1).
 void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, std::size_t rows,
                       std::size_t planes = 1);
+
+// CL_DEVICE_MAX_WORK_ITEM_SIZES of the first three dimensions (1 past the device's dimensions).
+std::array<std::size_t, 3> max_work_item_sizes(const cl::DeviceInfo& device);
+// Whether a (x, y, z) work-group of `local_bytes` of local memory fits the device's limits
+// (the kernel's own CL_KERNEL_WORK_GROUP_SIZE is only known once built: check_launch_limits).
+bool fits_device(const cl::DeviceInfo& device, const std::array<std::size_t, 3>& local,
+                 std::size_t local_bytes);
 
 // Checks `local` against the device's max work-group size and max work-item sizes, the
 // kernel's CL_KERNEL_WORK_GROUP_SIZE and its local memory (CL_KERNEL_LOCAL_MEM_SIZE) against
