@@ -1,17 +1,99 @@
 #include "host/ops/attention.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "host/common/error.h"
+#include "host/ops/launch.h"
+#include "host/ops/variant_tuning.h"
 
 namespace sigcl::ops {
 namespace {
 
-constexpr int kQueriesPerItem = 32;  // ATT_QB of kernels/attention.cl (its default ATT_QV = 2)
+constexpr int kQueryVectors = 2;                   // ATT_QV of kernels/attention.cl
+constexpr int kQueriesPerItem = 16 * kQueryVectors;  // its ATT_QB
+constexpr const char* kTuningVersion = "attention.v1";  // bump when a kernel changes
+
+// Keys per local tile of attention_group: K and V tiles of 8 KB each at any head dim ≤ 64
+// (32 keys), 16 keys at 128; halved until they fit the device's local memory.
+int group_keys(const cl::DeviceInfo& device, int hd) {
+  int bk = std::clamp(2048 / hd, 8, 32);
+  while (bk > 1 && 2 * std::size_t(bk) * hd * sizeof(float) > device.local_mem_bytes) bk /= 2;
+  return bk;
+}
+
+void run_variant(cl::Context& ctx, const AttentionVariant& v, const AttentionArgs& a, int ld_qkv,
+                 int ld_out) {
+  const float q_scale = float(1.0 / std::sqrt(double(a.head_dim)) / std::log(2.0));
+  if (v.kind == AttentionVariant::group) {
+    const int bq = v.group_queries, bk = group_keys(ctx.device(), a.head_dim);
+    cl::Kernel& k = ctx.cached_kernel("attention_group.cl", "attention_group",
+                                      "-DATT_HD=" + std::to_string(a.head_dim) + " -DATT_BQ=" +
+                                          std::to_string(bq) + " -DATT_BK=" + std::to_string(bk));
+    k.args(a.tokens, a.heads, q_scale, *a.qkv.buffer, int(a.qkv.offset), ld_qkv, *a.out.buffer,
+           int(a.out.offset), ld_out);
+    const std::size_t blocks = (a.tokens + bq - 1) / bq;
+    launch_checked(ctx, k, cl::Range(blocks * bq, a.heads, a.windows), cl::Range(bq, 1, 1),
+                   "attention_group");
+    return;
+  }
+  cl::Kernel& k = ctx.cached_kernel("attention.cl", "attention",
+                                    "-DATT_QV=" + std::to_string(kQueryVectors) +
+                                        " -DATT_HD_MAX=" + std::to_string(kAttentionMaxHeadDim));
+  k.args(a.tokens, a.heads, a.head_dim, q_scale, *a.qkv.buffer, int(a.qkv.offset), ld_qkv,
+         *a.out.buffer, int(a.out.offset), ld_out);
+  const std::size_t blocks = (a.tokens + kQueriesPerItem - 1) / kQueriesPerItem;
+  ctx.launch(k, cl::Range(blocks, a.heads, a.windows), cl::Range(1, 1, 1), "attention");
+}
+
+// The tuned variant for (tokens, heads, head dim, one window or several): timed on 1 or 8
+// windows of random Q, K, V.
+AttentionVariant tuned(cl::Context& ctx, const AttentionArgs& a) {
+  const bool batch = a.windows > 2;
+  const std::string key = std::string(kTuningVersion) + " l=" + std::to_string(a.tokens) +
+                          " h=" + std::to_string(a.heads) + " hd=" + std::to_string(a.head_dim) +
+                          (batch ? " windows>2" : " windows<=2");
+  std::vector<AttentionVariant> order = {{AttentionVariant::cpu}};
+  for (int q : {32, 64, 128})
+    if (std::size_t(q) <= ctx.device().max_work_group_size)
+      order.push_back({AttentionVariant::group, q});
+  if (!ctx.device().is_cpu()) std::rotate(order.begin(), order.begin() + 1, order.end());
+  const int choice = tuned_variant_memo(ctx, key, [&] {
+    AttentionArgs r = a;
+    r.windows = batch ? 8 : 1;
+    const int D = a.heads * a.head_dim;
+    const std::size_t rows = std::size_t(r.windows) * a.tokens;
+    std::vector<float> host(rows * 3 * D);
+    for (std::size_t i = 0; i < host.size(); ++i) host[i] = float(int(i % 17) - 8) * 0.125f;
+    auto bufs = std::make_shared<std::vector<cl::Buffer>>();
+    bufs->push_back(ctx.upload(host));
+    bufs->push_back(ctx.alloc(rows * D * sizeof(float)));
+    std::vector<VariantCandidate> c;
+    for (const auto& v : order) {
+      auto go = [&ctx, bufs, v, r, D](int windows) {
+        AttentionArgs t = r;
+        t.windows = windows;
+        t.qkv = {&(*bufs)[0], 0, 3 * D};
+        t.out = {&(*bufs)[1], 0, D};
+        run_variant(ctx, v, t, 3 * D, D);
+      };
+      c.push_back({v.name(), [go] { go(1); }, [go, r] { go(r.windows); }});
+    }
+    return c;
+  });
+  return order[choice];
+}
 
 }  // namespace
 
-void attention(cl::Context& ctx, const AttentionArgs& a) {
+std::string AttentionVariant::name() const {
+  if (kind == cpu) return "cpu";
+  if (kind == group) return "group q" + std::to_string(group_queries);
+  return "tuned";
+}
+
+void attention_with(cl::Context& ctx, const AttentionVariant& variant, const AttentionArgs& a) {
   if (a.windows < 1 || a.tokens < 1 || a.heads < 1 || a.head_dim < 1)
     throw InputError("attention: windows, tokens, heads and head_dim must be ≥ 1, got " +
                      std::to_string(a.windows) + ", " + std::to_string(a.tokens) + ", " +
@@ -24,13 +106,10 @@ void attention(cl::Context& ctx, const AttentionArgs& a) {
   const int ld_qkv = checked_ld(a.qkv, "attention: qkv", rows, 3L * D);
   const int ld_out = checked_ld(a.out, "attention: out", rows, D);
   if (same_buffer(a.qkv, a.out)) throw InputError("attention: out must not alias qkv");
-
-  const float q_scale = float(1.0 / std::sqrt(double(a.head_dim)) / std::log(2.0));
-  cl::Kernel& k = ctx.cached_kernel("attention.cl", "attention");
-  k.args(a.tokens, a.heads, a.head_dim, q_scale, *a.qkv.buffer, int(a.qkv.offset), ld_qkv,
-         *a.out.buffer, int(a.out.offset), ld_out);
-  const std::size_t blocks = (a.tokens + kQueriesPerItem - 1) / kQueriesPerItem;
-  ctx.launch(k, cl::Range(blocks, a.heads, a.windows), cl::Range(1, 1, 1), "attention");
+  run_variant(ctx, variant.kind == AttentionVariant::tuned ? tuned(ctx, a) : variant, a, ld_qkv,
+              ld_out);
 }
+
+void attention(cl::Context& ctx, const AttentionArgs& a) { attention_with(ctx, {}, a); }
 
 }  // namespace sigcl::ops

@@ -1,5 +1,7 @@
 #pragma once
 // Fused multi-head self-attention over the QKV projection's output (kernels/attention.cl).
+#include <string>
+
 #include "host/ops/gemm_view.h"
 
 namespace sigcl::ops {
@@ -16,8 +18,21 @@ struct AttentionArgs {
   MatrixView out;   // [B·L, D], head h in columns h·hd …
 };
 
+// cpu: kernels/attention.cl, one work-item per 32 queries, no local memory (CPUs).
+// group: kernels/attention_group.cl, a work-group of `group_queries` work-items per block of
+// queries with K/V tiles in local memory (GPUs).
+// tuned: the fastest of cpu and group at 32, 64 and 128 queries for this device and shape
+// class, measured once (host/ops/variant_tuning.h).
+struct AttentionVariant {
+  enum Kind { tuned, cpu, group } kind = tuned;
+  int group_queries = 64;
+  std::string name() const;  // "tuned", "cpu", "group q64"
+};
+
 // out = softmax(Q·Kᵀ/√hd)·V per (window, head), numerically stable (online softmax).
 // Bad shapes or views throw InputError; out must not alias qkv.
 void attention(cl::Context& ctx, const AttentionArgs& args);
+// With a given variant: for tests and perf.
+void attention_with(cl::Context& ctx, const AttentionVariant& variant, const AttentionArgs& args);
 
 }  // namespace sigcl::ops

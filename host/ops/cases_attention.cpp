@@ -15,6 +15,7 @@ struct AttentionSpec {
   bool strided = false;   // offsets and leading dimensions wider than the matrices
   float range = 1.0f;     // inputs uniform in [−range, range): large ranges test stability
   int check_windows = 0;  // > 0: compare only the first and last windows (big batches)
+  AttentionVariant variant = {};  // forced, or the tuned choice
 };
 
 struct AttentionFixture {
@@ -64,7 +65,7 @@ Mat slice(const AttentionFixture& f, int b, int h, int part) {
 
 OpCheck check(cl::Context& ctx, const AttentionFixture& f) {
   const auto& s = f.spec;
-  attention(ctx, f.args());
+  attention_with(ctx, s.variant, f.args());
   const auto out = ctx.download<float>(f.dout, f.out_init.size());
   std::vector<int> windows;
   for (int b = 0; b < s.windows; ++b)
@@ -105,6 +106,7 @@ OpCase make_case(const AttentionSpec& s) {
             " h=" + std::to_string(s.heads) + " hd=" + std::to_string(s.head_dim);
   if (s.strided) c.shape += " strided";
   if (s.range != 1.0f) c.shape += " range=" + std::to_string(int(s.range));
+  c.shape += " " + s.variant.name();
   c.dims = {{"b", s.windows}, {"l", s.tokens}, {"h", s.heads}, {"hd", s.head_dim}};
   const double pairs = double(s.windows) * s.heads;
   c.flops = 4.0 * pairs * s.tokens * s.tokens * s.head_dim;
@@ -112,7 +114,7 @@ OpCase make_case(const AttentionSpec& s) {
   c.test = [s](cl::Context& ctx) { return check(ctx, AttentionFixture(ctx, s)); };
   c.perf = [s](cl::Context& ctx) {
     auto f = std::make_shared<AttentionFixture>(ctx, s);
-    return std::function<void()>([&ctx, f] { attention(ctx, f->args()); });
+    return std::function<void()>([&ctx, f] { attention_with(ctx, f->spec.variant, f->args()); });
   };
   return c;
 }
@@ -120,7 +122,7 @@ OpCase make_case(const AttentionSpec& s) {
 }  // namespace
 
 std::vector<OpCase> attention_cases() {
-  return {
+  std::vector<OpCase> cases = {
       // One window of the paper config's sequence length (N = 196 frames + the global token)
       // over the head layouts the engine meets: 1, 3, 4, 8 heads; head dims 16, 64, 128.
       make_case({1, 197, 1, 16}),
@@ -140,6 +142,22 @@ std::vector<OpCase> attention_cases() {
       make_case({1, 40, 3, 20, true}),
       make_case({2, 70, 2, 64, false, 12.0f}),
   };
+  // Each variant forced, over the head dims models use (32, 64, 128) and odd ones: fewer
+  // tokens than one key tile or query block, L not a multiple of either, strided views,
+  // large logits, the paper's window.
+  const AttentionVariant each[] = {{AttentionVariant::cpu},
+                                   {AttentionVariant::group, 32},
+                                   {AttentionVariant::group, 64},
+                                   {AttentionVariant::group, 128}};
+  for (const auto& v : each) {
+    cases.push_back(make_case({3, 5, 2, 32, false, 1.0f, 0, v}));
+    cases.push_back(make_case({2, 37, 3, 20, true, 1.0f, 0, v}));
+    cases.push_back(make_case({1, 70, 2, 128, false, 12.0f, 0, v}));
+    cases.push_back(make_case({2, 33, 1, 45, true, 1.0f, 0, v}));
+    cases.push_back(make_case({1, 197, 8, 64, false, 1.0f, 0, v}));
+    cases.push_back(make_case({8, 197, 4, 128, false, 1.0f, 2, v}));
+  }
+  return cases;
 }
 
 }  // namespace sigcl::ops
