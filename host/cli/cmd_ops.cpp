@@ -80,6 +80,7 @@ void run_perf(const OpsOptions& o) {
         r["fraction_of_same_bytes_copy"] = of_copy;
       }
       for (const auto& [k, v] : c.dims) r[k] = v;
+      if (c.tuned_choice) r["tuned_choice"] = c.tuned_choice(ctx);
       records.push_back(r);
     } else if (c.flops > 0) {
       std::printf("%-14s %-44s %10.3f ms %8.1f GFLOP/s %5.1f%% of peak\n", c.op.c_str(),
@@ -89,6 +90,8 @@ void run_perf(const OpsOptions& o) {
                   c.op.c_str(), c.shape.c_str(), t.median_seconds * 1e3, gbps, 100 * fraction,
                   100 * of_copy);
     }
+    if (!o.json && c.tuned_choice)
+      std::printf("%-14s tuner picks: %s\n", "", c.tuned_choice(ctx).c_str());
   }
   if (o.json) std::cout << records.dump(2) << "\n";
 }

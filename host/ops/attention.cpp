@@ -87,6 +87,10 @@ AttentionVariant tuned(cl::Context& ctx, const AttentionArgs& a) {
 
 }  // namespace
 
+AttentionVariant attention_tuned_variant(cl::Context& ctx, const AttentionArgs& a) {
+  return tuned(ctx, a);
+}
+
 std::string AttentionVariant::name() const {
   if (kind == cpu) return "cpu";
   if (kind == group) return "group q" + std::to_string(group_queries);

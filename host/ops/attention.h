@@ -32,6 +32,8 @@ struct AttentionVariant {
 // out = softmax(Q·Kᵀ/√hd)·V per (window, head), numerically stable (online softmax).
 // Bad shapes or views throw InputError; out must not alias qkv.
 void attention(cl::Context& ctx, const AttentionArgs& args);
+// The variant `tuned` runs for this shape on ctx's device (measured on first use).
+AttentionVariant attention_tuned_variant(cl::Context& ctx, const AttentionArgs& args);
 // With a given variant: for tests and perf.
 void attention_with(cl::Context& ctx, const AttentionVariant& variant, const AttentionArgs& args);
 

@@ -116,6 +116,15 @@ OpCase make_case(const AttentionSpec& s) {
     auto f = std::make_shared<AttentionFixture>(ctx, s);
     return std::function<void()>([&ctx, f] { attention_with(ctx, f->spec.variant, f->args()); });
   };
+  if (s.variant.kind == AttentionVariant::tuned)
+    c.tuned_choice = [s](cl::Context& ctx) {
+      AttentionArgs a;
+      a.windows = s.windows;
+      a.tokens = s.tokens;
+      a.heads = s.heads;
+      a.head_dim = s.head_dim;
+      return attention_tuned_variant(ctx, a).name();
+    };
   return c;
 }
 

@@ -138,6 +138,14 @@ OpCase make_case(const GemmSpec& s) {
     auto f = std::make_shared<GemmFixture>(ctx, s);
     return std::function<void()>([&ctx, f] { f->run(ctx); });
   };
+  if (!s.variant)
+    c.tuned_choice = [s](cl::Context& ctx) {
+      const GemmFixture f(ctx, s);
+      const int b = gemm_bucket(s.M);
+      const GemmVariant v = f.layer.variant[b];
+      return std::string(variant_name(v)) +
+             (v == GemmVariant::tiled ? " " + f.layer.tiled[b].name() : std::string());
+    };
   return c;
 }
 

@@ -36,7 +36,7 @@ OpCase make_case(bool add, int rows, int D, bool in_place,
   const std::string shape = "rows=" + std::to_string(rows) + " D=" + std::to_string(D) +
                             (in_place ? " in-place " : " ") + layernorm_variant_name(variant);
   const double bytes = ((add ? 3.0 : 2.0) * rows * D + 2.0 * D) * sizeof(float);
-  return prepared_case(op, shape, {{"rows", rows}, {"D", D}}, bytes, 0, [=](cl::Context& ctx) {
+  OpCase c = prepared_case(op, shape, {{"rows", rows}, {"D", D}}, bytes, 0, [=](cl::Context& ctx) {
     const std::size_t n = std::size_t(rows) * D;
     // An offset mean per row checks the two-pass variance against cancellation.
     auto x = random_floats(n, 21, 2.0f, 4.0f);
@@ -60,6 +60,11 @@ OpCase make_case(bool add, int rows, int D, bool in_place,
     };
     return p;
   });
+  if (variant == LayerNormVariant::tuned)
+    c.tuned_choice = [=](cl::Context& ctx) {
+      return std::string(layernorm_variant_name(layernorm_tuned_variant(ctx, rows, D, add)));
+    };
+  return c;
 }
 
 }  // namespace

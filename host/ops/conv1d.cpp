@@ -59,7 +59,8 @@ void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight, con
   const std::size_t t_items = (Lout + kTimesPerItem - 1) / kTimesPerItem;
   // Each item is a register block with loops inside, which PoCL does not vectorise across
   // items: small groups just batch items into one task.
-  ctx.launch(k, cl::Range(t_items, c_items, s.batch), cl::Range(8, 1, 1));
+  ctx.launch(k, cl::Range(t_items, c_items, s.batch),
+             cl::Range(items_local(ctx.device(), 8), 1, 1));
 }
 
 }  // namespace sigcl::ops

@@ -52,7 +52,7 @@ void ddim_step(cl::Context& ctx, const cl::Buffer& x_t, const cl::Buffer& x0_hat
   k.args(n, C, c_x0, c_xt, sigma, noise->stream, key, *noise->window_index, *noise->utterance_id,
          x_t, x0_hat, x0_layout.rows_per_window, x0_layout.row_offset, x_prev);
   const std::size_t items = (std::size_t(n) + kNoiseElementsPerItem - 1) / kNoiseElementsPerItem;
-  ctx.launch(k, cl::Range(items, B), cl::Range(8, 1));
+  ctx.launch(k, cl::Range(items, B), cl::Range(items_local(ctx.device(), 8), 1));
 }
 
 }  // namespace sigcl::ops

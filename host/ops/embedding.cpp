@@ -19,7 +19,9 @@ void gather_rows(cl::Context& ctx, const cl::Buffer& table, int V, int D, const 
   require_elements(op, "out", out, std::size_t(out_offset) + std::size_t(n - 1) * out_ld + D);
   cl::Kernel& k = ctx.cached_kernel("embedding.cl", "gather_rows");
   k.args(n, D, V, table, ids, ids_offset, out, out_offset, out_ld);
-  ctx.launch(k, cl::Range((std::size_t(D) + 15) / 16, n), cl::Range(8, 1));  // 16 columns per item
+  // 16 columns per item.
+  ctx.launch(k, cl::Range((std::size_t(D) + 15) / 16, n),
+             cl::Range(items_local(ctx.device(), 8), 1));
 }
 
 void embedding(cl::Context& ctx, const cl::Buffer& table, int V, int D, const cl::Buffer& ids,

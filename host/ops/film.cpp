@@ -22,7 +22,7 @@ void film_concat(cl::Context& ctx, const cl::Buffer& h, const cl::Buffer& gamma_
   k.args(int(rows), N, d_motion, d_cond, h, gamma_beta, c, pe, seq);
   // 16 columns per work-item: the motion part's chunks, then the condition's.
   const std::size_t chunks = (d_motion + 15) / 16 + (d_cond + 15) / 16;
-  ctx.launch(k, cl::Range(chunks, rows), cl::Range(8, 1));
+  ctx.launch(k, cl::Range(chunks, rows), cl::Range(items_local(ctx.device(), 8), 1));
 }
 
 void token_row(cl::Context& ctx, const cl::Buffer& temb, int temb_row, int temb_stride,

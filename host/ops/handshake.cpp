@@ -47,7 +47,8 @@ void handshake(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& pairs, i
   cl::Kernel& k = ctx.cached_kernel("handshake.cl", "handshake_blend");
   k.args(P, W, H, C, pairs, x);
   // 16 elements per work-item; 8 items per group keeps PoCL's tasks coarse.
-  ctx.launch(k, cl::Range((std::size_t(H) * C + 15) / 16, P), cl::Range(8, 1));
+  ctx.launch(k, cl::Range((std::size_t(H) * C + 15) / 16, P),
+             cl::Range(items_local(ctx.device(), 8), 1));
 }
 
 }  // namespace sigcl::ops

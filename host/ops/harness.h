@@ -28,6 +28,8 @@ struct OpCase {
   std::function<std::function<void()>(cl::Context&)> perf;
   double flops = 0;  // per run (0 for memory-bound ops)
   double bytes = 0;  // minimal global-memory traffic per run
+  // Cases of an op's tuned choice: the variant the tuner picks on this device (perf shows it).
+  std::function<std::string(cl::Context&)> tuned_choice;
 };
 
 // Every case of every op, in a stable order. Each op contributes its own list (cases_*.cpp).

@@ -1,5 +1,6 @@
 #include "host/ops/launch.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "host/common/error.h"
@@ -10,6 +11,10 @@ std::size_t contiguous_local(std::size_t n) {
   std::size_t l = 8;
   while (l < n && l < 128) l *= 2;
   return l;
+}
+
+std::size_t items_local(const cl::DeviceInfo& device, std::size_t cpu_local) {
+  return device.is_cpu() ? cpu_local : std::max<std::size_t>(cpu_local, 64);
 }
 
 void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, std::size_t rows,

@@ -16,6 +16,11 @@ namespace sigcl::ops {
 // costs ~30% in per-group overhead, 256 × 1 wastes masked lanes on C = 337).
 std::size_t contiguous_local(std::size_t n);
 
+// Local size along dimension 0 of the element-chunk kernels (one work-item per few elements,
+// bounds-guarded, no barriers): `cpu_local`, the size measured on PoCL, on CPUs; 64 elsewhere,
+// where a group of 1 or 8 work-items would leave most of a 32- or 64-wide SIMD unit idle.
+std::size_t items_local(const cl::DeviceInfo& device, std::size_t cpu_local);
+
 // A (cols, rows[, planes]) launch with local (contiguous_local(cols), 1, 1).
 void launch_cols_rows(cl::Context& ctx, const cl::Kernel& k, std::size_t cols, std::size_t rows,
                       std::size_t planes = 1);

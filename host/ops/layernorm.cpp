@@ -72,6 +72,10 @@ LayerNormVariant tuned(cl::Context& ctx, int rows, int D, bool add) {
 
 }  // namespace
 
+LayerNormVariant layernorm_tuned_variant(cl::Context& ctx, int rows, int D, bool add) {
+  return tuned(ctx, rows, D, add);
+}
+
 const char* layernorm_variant_name(LayerNormVariant v) {
   return v == LayerNormVariant::row ? "row" : v == LayerNormVariant::group ? "group" : "tuned";
 }

@@ -23,6 +23,9 @@ void add_layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& r,
                    const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out, int rows,
                    int D, float eps = kLayerNormEps);
 
+// The variant `tuned` runs for this shape on ctx's device (measured on first use).
+LayerNormVariant layernorm_tuned_variant(cl::Context& ctx, int rows, int D, bool add);
+
 // Either of the above with a given variant (r nullptr: plain LayerNorm): for tests and perf.
 void layernorm_with(cl::Context& ctx, LayerNormVariant variant, const cl::Buffer& x,
                     const cl::Buffer* r, const cl::Buffer& gamma, const cl::Buffer& beta,

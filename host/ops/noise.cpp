@@ -22,7 +22,7 @@ std::vector<std::uint32_t> philox_bits(cl::Context& ctx, const std::vector<std::
   cl::Buffer in = ctx.upload(counters), out = ctx.alloc(counters.size() * sizeof(std::uint32_t));
   cl::Kernel& kernel = ctx.cached_kernel("noise.cl", "philox_bits");
   kernel.args(n, k2, in, out);
-  ctx.launch(kernel, cl::Range((n + 15) / 16), cl::Range(1));
+  ctx.launch(kernel, cl::Range((n + 15) / 16), cl::Range(items_local(ctx.device(), 1)));
   return ctx.download<std::uint32_t>(out, counters.size());
 }
 
@@ -37,7 +37,7 @@ void noise_normal(cl::Context& ctx, const NoiseKey& key, const cl::Buffer& out, 
   cl::Kernel& kernel = ctx.cached_kernel("noise.cl", "noise_normal_windows");
   kernel.args(n, key.stream, k2, *key.window_index, *key.utterance_id, out);
   const std::size_t items = (std::size_t(n) + kNoiseElementsPerItem - 1) / kNoiseElementsPerItem;
-  ctx.launch(kernel, cl::Range(items, B), cl::Range(8, 1));
+  ctx.launch(kernel, cl::Range(items, B), cl::Range(items_local(ctx.device(), 8), 1));
 }
 
 }  // namespace sigcl::ops
