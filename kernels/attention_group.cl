@@ -46,9 +46,11 @@ __kernel __attribute__((reqd_work_group_size(ATT_BQ, 1, 1))) void attention_grou
 
   for (int k0 = 0; k0 < L; k0 += ATT_BK) {
     const int n = min(ATT_BK, L - k0);
-    // Consecutive work-items read consecutive dims of one key row (coalesced).
+    // Consecutive work-items read consecutive dims of one key row (coalesced). d is written
+    // as e − j·ATT_HD, not e % ATT_HD: LLVM turns a div/rem pair into `freeze`, which Debian's
+    // Oclgrind 21.10 cannot check for uninitialized values.
     for (int e = lid; e < ATT_BK * ATT_HD; e += ATT_BQ) {
-      const int j = e / ATT_HD, d = e % ATT_HD;
+      const int j = e / ATT_HD, d = e - j * ATT_HD;
       __global const float* kr = base + (size_t)min(k0 + j, L - 1) * ld_qkv + D;
       ks[e] = kr[d];
       vs[e] = kr[D + d];

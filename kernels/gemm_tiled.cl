@@ -51,7 +51,8 @@ inline void gemm_stage(__local float* dst, const int tile, __global const float*
                        const int a_off, const int lda, const int rows, const int row0,
                        const int k0, const int K, const int flat) {
   for (int e = flat; e < tile * (KWG / VWK); e += GEMM_THREADS) {
-    const int row = e / (KWG / VWK), kk = (e % (KWG / VWK)) * VWK, k = k0 + kk;
+    // kk from e − row·(KWG/VWK), not e % (KWG/VWK): see attention_group.cl on `freeze`.
+    const int row = e / (KWG / VWK), kk = (e - row * (KWG / VWK)) * VWK, k = k0 + kk;
     const int r = row0 + row;
     float v[VWK];
     if (r < rows && k + VWK <= K) {

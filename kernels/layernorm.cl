@@ -67,11 +67,15 @@ __kernel void layernorm_rows(const int rows, const int D, const float eps, const
 
 // The GPU-shaped variant: one work-group of LN_LOCAL work-items per row (LN_LOCAL a power of
 // two, set by host/ops/layernorm.cpp), columns strided by LN_LOCAL so a group's loads coalesce,
-// and the two row sums reduced as a tree in local memory. Same three passes and precision as
-// layernorm_rows; each work-item re-reads only the columns it wrote, so `out` aliasing `x`
-// needs no global fence.
+// and the two row sums reduced as a tree in local memory. Each work-item keeps its LN_COLS
+// columns (LN_COLS = ceil(D / LN_LOCAL), from the host) in registers: x (and r) are read once
+// and out written once, and out may alias x since every column is read before it is written,
+// by the work-item that writes it. Same two-pass variance as layernorm_rows.
 #ifndef LN_LOCAL
 #define LN_LOCAL 128
+#endif
+#ifndef LN_COLS
+#define LN_COLS 4
 #endif
 #if LN_LOCAL & (LN_LOCAL - 1)
 #error "LN_LOCAL must be a power of two"
@@ -92,6 +96,7 @@ inline float ln_group_sum(__local float* red, const float v) {
   return total;
 }
 
+// D ≤ LN_LOCAL · LN_COLS (the host compiles LN_COLS for D).
 __kernel __attribute__((reqd_work_group_size(LN_LOCAL, 1, 1))) void layernorm_group(
     const int rows, const int D, const float eps, const int add, __global const float* x,
     __global const float* r, __global const float* gamma, __global const float* beta,
@@ -100,26 +105,22 @@ __kernel __attribute__((reqd_work_group_size(LN_LOCAL, 1, 1))) void layernorm_gr
   const int row = get_group_id(0), lid = get_local_id(0);
   // rows is the group count, so `row` is always in range and no item leaves before a barrier.
   const size_t base = (size_t)row * D;
-  __global const float* xr = x + base;
-  __global float* o = out + base;
+  float v[LN_COLS];
   float acc = 0.0f;
-  if (add) {
-    __global const float* rr = r + base;
-    for (int c = lid; c < D; c += LN_LOCAL) {
-      const float t = xr[c] + rr[c];
-      o[c] = t;
-      acc += t;
-    }
-  } else {
-    for (int c = lid; c < D; c += LN_LOCAL) acc += xr[c];
+  for (int i = 0; i < LN_COLS; ++i) {
+    const int c = lid + i * LN_LOCAL;
+    v[i] = c < D ? x[base + c] + (add ? r[base + c] : 0.0f) : 0.0f;
+    acc += v[i];
   }
-  __global const float* s = add ? (__global const float*)o : xr;
   const float mean = ln_group_sum(red, acc) / (float)D;
   float sq = 0.0f;
-  for (int c = lid; c < D; c += LN_LOCAL) {
-    const float d = s[c] - mean;
+  for (int i = 0; i < LN_COLS; ++i) {
+    const float d = lid + i * LN_LOCAL < D ? v[i] - mean : 0.0f;
     sq = fma(d, d, sq);
   }
   const float inv = 1.0f / sqrt(ln_group_sum(red, sq) / (float)D + eps);
-  for (int c = lid; c < D; c += LN_LOCAL) o[c] = fma((s[c] - mean) * inv, gamma[c], beta[c]);
+  for (int i = 0; i < LN_COLS; ++i) {
+    const int c = lid + i * LN_LOCAL;
+    if (c < D) out[base + c] = fma((v[i] - mean) * inv, gamma[c], beta[c]);
+  }
 }

@@ -80,12 +80,14 @@ std::vector<OpCase> layernorm_cases() {
       make_case(true, 1579, 512, true),       make_case(true, 197, 45, false),
       make_case(true, 1576, 512, true)};
   // Each variant forced: D = 45 and 33 (fewer columns than work-items, not a multiple of
-  // them), D = 1, D = 1000 (several columns per work-item and a partial last stride).
+  // them), D = 1, D = 1000 (several columns per work-item and a partial last stride), D = 2000
+  // (more columns per work-item than the widest group holds at four).
   for (auto v : {LayerNormVariant::row, LayerNormVariant::group}) {
     cases.push_back(make_case(false, 1, 45, false, v));
     cases.push_back(make_case(false, 7, 1, true, v));
     cases.push_back(make_case(true, 5, 33, true, v));
     cases.push_back(make_case(true, 3, 1000, false, v));
+    cases.push_back(make_case(true, 2, 2000, true, v));
     cases.push_back(make_case(false, 1576, 512, false, v));
     cases.push_back(make_case(true, 1576, 512, true, v));
   }

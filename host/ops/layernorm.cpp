@@ -16,8 +16,8 @@ constexpr std::size_t kRowsPerGroup = 4;
 // Bump when a kernel changes enough to invalidate earlier decisions.
 constexpr const char* kTuningVersion = "layernorm.v1";
 
-// layernorm_group's LN_LOCAL: about four columns per work-item, a power of two in [32, 256],
-// within the device's work-group limit.
+// layernorm_group's LN_LOCAL: about four columns per work-item (its LN_COLS, in registers), a
+// power of two in [32, 256], within the device's work-group limit.
 std::size_t group_local(const cl::Context& ctx, int D) {
   std::size_t l = 32;
   while (l < 256 && l * 4 < std::size_t(D)) l *= 2;
@@ -29,9 +29,10 @@ void run_variant(cl::Context& ctx, LayerNormVariant v, const cl::Buffer& x, cons
                  const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out,
                  int rows, int D, float eps) {
   if (v == LayerNormVariant::group) {
-    const std::size_t l = group_local(ctx, D);
-    cl::Kernel& k = ctx.cached_kernel("layernorm.cl", "layernorm_group",
-                                      "-DLN_LOCAL=" + std::to_string(l));
+    const std::size_t l = group_local(ctx, D), cols = (std::size_t(D) + l - 1) / l;
+    cl::Kernel& k = ctx.cached_kernel(
+        "layernorm.cl", "layernorm_group",
+        "-DLN_LOCAL=" + std::to_string(l) + " -DLN_COLS=" + std::to_string(cols));
     k.args(rows, D, eps, r ? 1 : 0, x, r ? *r : x, gamma, beta, out);
     launch_checked(ctx, k, cl::Range(std::size_t(rows) * l), cl::Range(l), "layernorm_group");
     return;
