@@ -23,7 +23,13 @@ ops::LinearArgs dense(int M, const cl::Buffer& x, const cl::Buffer& y,
 }  // namespace
 
 Denoiser::Denoiser(cl::Context& ctx, const model_io::Model& model)
-    : ctx_(ctx), config_(model.config), weights_(upload_weights(ctx, model)) {}
+    : ctx_(ctx), config_(model.config), weights_(upload_weights(ctx, model)) {
+  // Attention and LayerNorm choose their kernel variant by measurement; doing it at load keeps
+  // the measurement (and its buffers) out of the first batch.
+  const int D = config_.d_model;
+  ops::pretune_attention(ctx, config_.window + 1, config_.n_heads, D / config_.n_heads);
+  ops::pretune_layernorm(ctx, D, false);
+}
 
 Conditioning Denoiser::condition(const cl::Buffer& audio, const cl::Buffer& tokens,
                                  const cl::Buffer& global, int B, int N) const {

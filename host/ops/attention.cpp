@@ -91,6 +91,17 @@ AttentionVariant attention_tuned_variant(cl::Context& ctx, const AttentionArgs& 
   return tuned(ctx, a);
 }
 
+void pretune_attention(cl::Context& ctx, int tokens, int heads, int head_dim) {
+  AttentionArgs a;
+  a.tokens = tokens;
+  a.heads = heads;
+  a.head_dim = head_dim;
+  for (int windows : {1, 8}) {  // the two classes of tuned()
+    a.windows = windows;
+    tuned(ctx, a);
+  }
+}
+
 std::string AttentionVariant::name() const {
   if (kind == cpu) return "cpu";
   if (kind == group) return "group q" + std::to_string(group_queries);

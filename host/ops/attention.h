@@ -34,6 +34,9 @@ struct AttentionVariant {
 void attention(cl::Context& ctx, const AttentionArgs& args);
 // The variant `tuned` runs for this shape on ctx's device (measured on first use).
 AttentionVariant attention_tuned_variant(cl::Context& ctx, const AttentionArgs& args);
+// Measures (or reads from the cache) the choice for one window and for a batch, so no later call
+// tunes (see pretune_layernorm).
+void pretune_attention(cl::Context& ctx, int tokens, int heads, int head_dim);
 // With a given variant: for tests and perf.
 void attention_with(cl::Context& ctx, const AttentionVariant& variant, const AttentionArgs& args);
 

@@ -77,6 +77,10 @@ LayerNormVariant layernorm_tuned_variant(cl::Context& ctx, int rows, int D, bool
   return tuned(ctx, rows, D, add);
 }
 
+void pretune_layernorm(cl::Context& ctx, int D, bool add) {
+  for (int b = 0; b < kGemmBuckets; ++b) tuned(ctx, gemm_bucket_representative(b), D, add);
+}
+
 const char* layernorm_variant_name(LayerNormVariant v) {
   return v == LayerNormVariant::row ? "row" : v == LayerNormVariant::group ? "group" : "tuned";
 }

@@ -26,6 +26,11 @@ void add_layernorm(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& r,
 // The variant `tuned` runs for this shape on ctx's device (measured on first use).
 LayerNormVariant layernorm_tuned_variant(cl::Context& ctx, int rows, int D, bool add);
 
+// Measures (or reads from the cache) the choice for every rows class of width D, so no later
+// call tunes: a model calls it at load, which keeps the tuner's transient buffers out of a
+// batch's device-memory footprint.
+void pretune_layernorm(cl::Context& ctx, int D, bool add);
+
 // Either of the above with a given variant (r nullptr: plain LayerNorm): for tests and perf.
 void layernorm_with(cl::Context& ctx, LayerNormVariant variant, const cl::Buffer& x,
                     const cl::Buffer* r, const cl::Buffer& gamma, const cl::Buffer& beta,
