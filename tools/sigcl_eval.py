@@ -23,7 +23,7 @@ from smplx_fk import FPS, MotionFileError, forward_kinematics, load_motion, rest
 from smplx_rig import JOINT_NAMES, N_JOINTS
 
 FORMAT = "sigcl-eval-1"
-PAPER_WINDOW, PAPER_OVERLAP = 196, 30  # DESIGN's W, H: the fallback when no model says
+PAPER_WINDOW, PAPER_OVERLAP = 196, 30  # docs/design.md#double-take W, H: when no model says
 
 
 class EvalError(ValueError):
@@ -134,7 +134,7 @@ def load_audio_16k(path):
 
 
 def fgd_features(motion, width):
-    if width == 6 * N_JOINTS:  # DESIGN's 6D: the first two rows of each rotation matrix
+    if width == 6 * N_JOINTS:  # docs/design.md#features 6D: first two rows of each matrix
         return motion.rot.as_matrix().reshape(motion.frames, N_JOINTS, 3, 3)[:, :, :2, :].reshape(
             motion.frames, -1)
     if width == 3 * N_JOINTS:

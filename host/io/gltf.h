@@ -1,7 +1,7 @@
 #pragma once
 // glTF 2.0 binary (.glb) export of an SMPL-X motion, for Blender, three.js, Unity and Unreal.
 //
-// Layout: one node per joint, in DESIGN §1 order and named as smplx's, parented as the SMPL-X
+// Layout: one node per joint, in docs/design.md#features order and named as smplx's, parented as the SMPL-X
 // tree; each node's rest translation is its bone vector (child − parent, metres; the pelvis at
 // its rest position) and its rest rotation is identity, as in the BVH export (host/io/bvh.h).
 // A skin lists the 55 joints with inverse bind matrices (translation by −rest joint), so

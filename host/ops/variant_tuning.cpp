@@ -1,29 +1,20 @@
 #include "host/ops/variant_tuning.h"
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
 
 #include "host/ops/tuning_cache.h"
+#include "host/runtime/timing.h"
 
 namespace sigcl::ops {
 
 double time_variant(cl::Context& ctx, const VariantCandidate& c, double best_so_far) {
-  using clock = std::chrono::steady_clock;
-  if (c.warm_up) c.warm_up();
-  ctx.finish();
-  std::vector<double> times;
-  for (int i = 0; i < 3; ++i) {
-    const auto t0 = clock::now();
-    c.run();
-    ctx.finish();
-    times.push_back(std::chrono::duration<double>(clock::now() - t0).count());
-    if (times.back() > 3 * best_so_far) break;
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  cl::TimingLimits limits;
+  limits.min_total_seconds = 0;
+  limits.min_repeats = limits.max_repeats = 3;
+  limits.give_up_above = 3 * best_so_far;
+  return cl::time_runs(ctx, c.run, limits, c.warm_up ? c.warm_up : std::function<void()>([] {})).median_seconds;
 }
 
 int tune_variant(cl::Context& ctx, const std::string& key,

@@ -36,7 +36,7 @@ OpCase make_case(bool add, int rows, int D, bool in_place,
   const std::string shape = "rows=" + std::to_string(rows) + " D=" + std::to_string(D) +
                             (in_place ? " in-place " : " ") + layernorm_variant_name(variant);
   const double bytes = ((add ? 3.0 : 2.0) * rows * D + 2.0 * D) * sizeof(float);
-  return prepared_case(op, shape, {{"rows", rows}, {"D", D}}, bytes, 0, [=](cl::Context& ctx) {
+  OpCase c = prepared_case(op, shape, {{"rows", rows}, {"D", D}}, bytes, 0, [=](cl::Context& ctx) {
     const std::size_t n = std::size_t(rows) * D;
     // An offset mean per row checks the two-pass variance against cancellation.
     auto x = random_floats(n, 21, 2.0f, 4.0f);
@@ -60,6 +60,11 @@ OpCase make_case(bool add, int rows, int D, bool in_place,
     };
     return p;
   });
+  if (variant == LayerNormVariant::tuned)
+    c.tuned_choice = [=](cl::Context& ctx) {
+      return std::string(layernorm_variant_name(layernorm_tuned_variant(ctx, rows, D, add)));
+    };
+  return c;
 }
 
 }  // namespace
@@ -75,12 +80,14 @@ std::vector<OpCase> layernorm_cases() {
       make_case(true, 1579, 512, true),       make_case(true, 197, 45, false),
       make_case(true, 1576, 512, true)};
   // Each variant forced: D = 45 and 33 (fewer columns than work-items, not a multiple of
-  // them), D = 1, D = 1000 (several columns per work-item and a partial last stride).
+  // them), D = 1, D = 1000 (several columns per work-item and a partial last stride), D = 2000
+  // (more columns per work-item than the widest group holds at four).
   for (auto v : {LayerNormVariant::row, LayerNormVariant::group}) {
     cases.push_back(make_case(false, 1, 45, false, v));
     cases.push_back(make_case(false, 7, 1, true, v));
     cases.push_back(make_case(true, 5, 33, true, v));
     cases.push_back(make_case(true, 3, 1000, false, v));
+    cases.push_back(make_case(true, 2, 2000, true, v));
     cases.push_back(make_case(false, 1576, 512, false, v));
     cases.push_back(make_case(true, 1576, 512, true, v));
   }
