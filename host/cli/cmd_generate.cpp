@@ -75,9 +75,7 @@ void run(Options& o) {
   const model_io::Model model = model_io::load_model(o.model);
   const auto prepared = pipeline::prepare_request(model, files, o.gen);
   for (const auto& w : prepared.warnings) std::fprintf(stderr, "sigcl: warning: %s\n", w.c_str());
-  const motion::RestSkeleton skeleton = o.smplx_model.empty()
-                                            ? motion::neutral_rest_skeleton()
-                                            : io::load_smplx_model_skeleton(o.smplx_model);
+  const motion::RestSkeleton skeleton = io::rest_skeleton_or_neutral(o.smplx_model);
   const cl::DeviceInfo dev = cl::select_device(o.device);
   if (model.untrained)
     progress.note("model " + o.model + " is UNTRAINED (random weights): the motion shows the "

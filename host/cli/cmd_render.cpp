@@ -7,6 +7,7 @@
 #include "host/io/atomic_file.h"
 #include "host/io/gltf.h"
 #include "host/io/input_file.h"
+#include "host/io/smplx_model.h"
 #include "host/render/outputs.h"
 #include "host/render/scene.h"
 
@@ -32,9 +33,7 @@ void run(const Options& o) {
   if (o.mp4.empty() && o.png.empty() && o.gltf.empty() && o.html.empty())
     throw InputError("render needs at least one of --out OUT.mp4, --png, --gltf, --html");
   const render::MotionFile motion = render::load_motion(o.npz);
-  const motion::RestSkeleton skeleton = o.smplx_model.empty()
-                                            ? motion::neutral_rest_skeleton()
-                                            : motion::load_smplx_model_skeleton(o.smplx_model);
+  const motion::RestSkeleton skeleton = io::rest_skeleton_or_neutral(o.smplx_model);
   render::Scene scene = render::make_scene(motion, skeleton);
   if (!o.summary.empty()) scene.highlights = render::load_highlights(o.summary, scene.frames);
   const std::string wav = o.audio.empty() ? "" : render::speech_wav(o.audio, render::kSpeechRate);

@@ -5,6 +5,7 @@
 #include "host/cli/mpi_world.h"
 #include "host/common/error.h"
 #include "host/io/atomic_file.h"
+#include "host/io/smplx_model.h"
 #include "host/pipeline/multi_device.h"
 #include "host/pipeline/scaled_generate.h"
 #include "host/runtime/failure.h"
@@ -38,9 +39,7 @@ void run_generate_scaled(const ScaledGenerate& g,
   try {
     const model_io::Model model = model_io::load_model(g.model);
     info.untrained = model.untrained;
-    const motion::RestSkeleton skeleton = g.smplx_model.empty()
-                                              ? motion::neutral_rest_skeleton()
-                                              : motion::load_smplx_model_skeleton(g.smplx_model);
+    const motion::RestSkeleton skeleton = io::rest_skeleton_or_neutral(g.smplx_model);
     report = pipeline::generate_scaled(model, files, scaled, info, skeleton).dump();
   } catch (const std::exception& e) {
     if (world.size() == 1) throw;  // alone: the usual one line and exit code

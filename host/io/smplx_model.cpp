@@ -49,4 +49,9 @@ motion::RestSkeleton load_smplx_model_skeleton(const std::string& path) {
   return rest_skeleton_from_smplx_model(read_input_file(path), path);
 }
 
+motion::RestSkeleton rest_skeleton_or_neutral(const std::string& smplx_model_path) {
+  return smplx_model_path.empty() ? motion::neutral_rest_skeleton()
+                                  : load_smplx_model_skeleton(smplx_model_path);
+}
+
 }  // namespace sigcl::io

@@ -10,5 +10,7 @@ namespace sigcl::io {
 // Joints = J_regressor · v_template: the regressor's first 55 rows. `bytes` is the whole file.
 motion::RestSkeleton rest_skeleton_from_smplx_model(std::string bytes, const std::string& origin);
 motion::RestSkeleton load_smplx_model_skeleton(const std::string& path);
+// What every output with a skeleton uses (--smplx-model): the model file's, else the neutral one.
+motion::RestSkeleton rest_skeleton_or_neutral(const std::string& smplx_model_path);
 
 }  // namespace sigcl::io
