@@ -72,7 +72,12 @@ cl_program Context::program(const std::vector<std::string>& sources, const std::
   }
   cl_program p = SIGCL_CL_RET(clCreateProgramWithSource(
       context_, static_cast<cl_uint>(ptrs.size()), ptrs.data(), sizes.data(), err));
-  const std::string opts = "-cl-std=CL1.2 " + options;
+  // Oclgrind 21.10 mis-executes optimised IR (`zext <N x i1>` gives 255 for true: NaN noise) and
+  // its uninitialized-value check aborts on `freeze`; unoptimised builds run right there. Forced
+  // inlining at -O0 leaves `llvm.experimental.noalias.scope.decl`, unknown to it, so the
+  // attribute is emptied (docs/oclgrind.md, tools/oclgrind/narrow_int.sh).
+  const std::string opts = "-cl-std=CL1.2 " + options +
+                           (device_.is_simulator() ? " -cl-opt-disable -Dalways_inline=" : "");
   cl_int st = clBuildProgram(p, 1, &device_.id, opts.c_str(), nullptr, nullptr);
   if (st != CL_SUCCESS) {
     std::size_t log_size = 0;
