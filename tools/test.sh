@@ -7,6 +7,9 @@
 #             LeakSanitizer on, suppressions only for PoCL/LLVM/ocl-icd (fuzz/lsan.supp);
 #   fuzz      the libFuzzer harnesses (build-fuzz, clang-14) and fuzz/run.sh: every target on its
 #             committed corpus for SIGCL_FUZZ_SECONDS (default 30) seconds.
+#   oclgrind  every op's small cases (each GEMM candidate forced) and a 2-step tiny-model generate
+#             under Oclgrind with its data-race / uninitialized / API checks, the generate
+#             compared with PoCL's (tools/oclgrind/stage.sh; uses ./build from normal).
 # Every stage runs even when an earlier one failed; the exit code is 1 if any did.
 # SIGCL_TEST_STAGES="normal sanitize" runs some of them.
 set -euo pipefail
@@ -31,6 +34,11 @@ sanitize() {
     ctest --test-dir "$root/build-asan" --output-on-failure -j"$jobs"
 }
 
+oclgrind() {
+  "$root/tools/build.sh"
+  "$root/tools/oclgrind/stage.sh"
+}
+
 fuzz() {
   CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$root/build-fuzz" -DSIGCL_FUZZ=ON \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
@@ -42,8 +50,8 @@ fuzz() {
 "$root/tools/venv.sh"  # ONNX Runtime, for the tests that check sigcl against it (both suites)
 failed=()
 start=$SECONDS
-for stage in ${SIGCL_TEST_STAGES:-normal sanitize fuzz}; do
-  case "$stage" in normal|sanitize|fuzz) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
+for stage in ${SIGCL_TEST_STAGES:-normal sanitize fuzz oclgrind}; do
+  case "$stage" in normal|sanitize|fuzz|oclgrind) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
   t0=$SECONDS
   echo "== tools/test.sh: $stage"
   # A subshell with errexit ends the stage at its first failing command, not the script (an

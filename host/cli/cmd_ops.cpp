@@ -1,6 +1,8 @@
 // `sigcl ops test|perf`: every op against its reference, and timed against the device's peak.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "host/cli/commands.h"
@@ -15,7 +17,24 @@ struct OpsOptions {
   std::vector<std::string> only;  // --op NAME (repeatable)
   bool json = false;
   double min_seconds = 0.3;
+  double max_work = 0;  // --max-work: 0 keeps every case
+  bool list = false;    // --list: print the selected cases, run nothing
 };
+
+// Cases of at most `max_work` flops + bytes, and each op's smallest case whatever its size, so
+// a simulator (Oclgrind) still runs every op, awkward shapes included.
+std::vector<ops::OpCase> small_cases(std::vector<ops::OpCase> cases, double max_work) {
+  if (max_work <= 0) return cases;
+  std::map<std::string, double> smallest;
+  for (const auto& c : cases) {
+    auto [it, fresh] = smallest.emplace(c.op, c.flops + c.bytes);
+    if (!fresh) it->second = std::min(it->second, c.flops + c.bytes);
+  }
+  std::vector<ops::OpCase> out;
+  for (auto& c : cases)
+    if (c.flops + c.bytes <= std::max(max_work, smallest[c.op])) out.push_back(std::move(c));
+  return out;
+}
 
 std::vector<ops::OpCase> selected_cases(const OpsOptions& o) {
   auto cases = ops::all_cases();
@@ -34,7 +53,11 @@ std::vector<ops::OpCase> selected_cases(const OpsOptions& o) {
 }
 
 void run_tests(const OpsOptions& o) {
-  const auto cases = selected_cases(o);
+  const auto cases = small_cases(selected_cases(o), o.max_work);
+  if (o.list) {
+    for (const auto& c : cases) std::printf("%s\t%s\n", c.op.c_str(), c.shape.c_str());
+    return;
+  }
   cl::Context ctx(cl::select_device(o.device));
   std::cout << "device: " << ctx.device().name << "\n";
   int failed = 0;
@@ -49,7 +72,7 @@ void run_tests(const OpsOptions& o) {
 }
 
 void run_perf(const OpsOptions& o) {
-  const auto cases = selected_cases(o);
+  const auto cases = small_cases(selected_cases(o), o.max_work);
   cl::Context ctx(cl::select_device(o.device));
   const ops::Peak peak = ops::measure_peak(ctx);
   nlohmann::json records = nlohmann::json::array();
@@ -104,7 +127,11 @@ void add_ops_command(CLI::App& app) {
   for (auto* cmd : {test, perf}) {
     add_device_option(*cmd, opts->device);
     cmd->add_option("--op", opts->only, "Only this op (repeatable)");
+    cmd->add_option("--max-work", opts->max_work,
+                    "Only cases of at most this many flops + bytes, and each op's smallest "
+                    "(for simulators, quick checks)");
   }
+  test->add_flag("--list", opts->list, "Print the selected cases (op, tab, shape); run nothing");
   perf->add_flag("--json", opts->json, "Print JSON records instead of a table");
   perf->add_option("--min-seconds", opts->min_seconds, "Timing budget per case (default 0.3)");
   test->callback([opts] { run_tests(*opts); });
