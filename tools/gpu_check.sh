@@ -34,7 +34,10 @@ summary="$out/summary.txt"
 
 say() { echo "gpu_check: $*" | tee -a "$summary" >&2; }
 left() { echo $((budget - (SECONDS - start))); }
-json_str() { /usr/bin/env python3 -c 'import json,sys; print(json.dumps(sys.argv[1]))' "$1" 2>/dev/null || printf '"%s"' "$1"; }
+json_str() {
+  python3 -c 'import json,sys; print(json.dumps(sys.argv[1]))' "$1" 2>/dev/null ||
+    printf '"%s"' "$1"
+}
 # step NAME STATUS SECONDS NOTE: one line of gpu_check.json's "steps".
 record() {
   printf '{"step": "%s", "status": "%s", "seconds": %s, "note": %s}\n' "$1" "$2" "$3" \
@@ -105,7 +108,8 @@ record icd ok 0 "$icd_note"
 sigcl="${SIGCL_BIN:-}"
 if [ -z "$sigcl" ]; then
   sigcl="$root/build/sigcl"
-  if apt-get --version >/dev/null 2>&1 && { [ "$(id -u)" -eq 0 ] || command -v sudo >/dev/null; }; then
+  if apt-get --version >/dev/null 2>&1 &&
+     { [ "$(id -u)" -eq 0 ] || command -v sudo >/dev/null; }; then
     run_step install_deps 240 install_deps.txt "$root/tools/install-deps.sh" ||
       say "install-deps.sh failed (no network?): the build below says what is missing"
   else
@@ -135,11 +139,15 @@ ds = json.load(open(sys.argv[1]))
 g = [d for d in ds if d["type"] == "gpu" and not d.get("simulator", False)]
 print(g[0]["index"] if g else "")' "$out/devices.json" 2>/dev/null)"
   if [ -z "$device" ] && [ -n "$gpu_index" ]; then device="$gpu_index"; fi
-  [ -z "$gpu_index" ] && say "no GPU OpenCL device is visible$([ "$quick" = 1 ] && echo ': quick mode goes on with the default device')"
+  if [ -z "$gpu_index" ]; then
+    say "no GPU OpenCL device is visible$([ "$quick" = 1 ] &&
+      echo ': quick mode goes on with the default device')"
+  fi
 fi
 [ -n "$device" ] && export SIGCL_DEVICE="$device"
 can_run=0
-[ -x "$sigcl" ] && [ -s "$out/devices.json" ] && { [ -n "${gpu_index:-}" ] || [ "$quick" = 1 ]; } && can_run=1
+[ -x "$sigcl" ] && [ -s "$out/devices.json" ] &&
+  { [ -n "${gpu_index:-}" ] || [ "$quick" = 1 ]; } && can_run=1
 export SIGCL_CACHE_DIR="$out/cache"  # the tuning cache of this run, kept with its figures
 
 # --- ops test, perf, bench ------------------------------------------------------------------
@@ -179,7 +187,8 @@ if [ "$can_run" = 1 ]; then
 fi
 
 # --- gpu_check.json -------------------------------------------------------------------------
-python3 - "$out" "$steps_json" "$quick" "$gpu_name" "${SIGCL_DEVICE:-}" $((SECONDS - start)) <<'EOF' || say "could not write gpu_check.json (python3?)"
+python3 - "$out" "$steps_json" "$quick" "$gpu_name" "${SIGCL_DEVICE:-}" $((SECONDS - start)) \
+  <<'EOF' || say "could not write gpu_check.json (python3?)"
 import json, os, sys
 out, steps_path, quick, gpu_name, device, seconds = sys.argv[1:7]
 def load(name):
