@@ -6,12 +6,9 @@
 // in L1, and the two-pass variance keeps full precision where the row mean is large. Local
 // memory and barriers are slow on PoCL, which is why there is no work-group reduction.
 
-// Halves by component names, not .lo/.hi: Oclgrind's uninitialized-value check reports the
-// half swizzles of an unoptimised build as reads of undefined lanes (docs/oclgrind.md).
 inline float ln_hsum16(float16 v) {
-  const float8 t = (float8)(v.s0, v.s1, v.s2, v.s3, v.s4, v.s5, v.s6, v.s7) +
-                   (float8)(v.s8, v.s9, v.sa, v.sb, v.sc, v.sd, v.se, v.sf);
-  const float4 s = (float4)(t.s0, t.s1, t.s2, t.s3) + (float4)(t.s4, t.s5, t.s6, t.s7);
+  const float8 t = v.lo + v.hi;
+  const float4 s = t.lo + t.hi;
   return (s.x + s.y) + (s.z + s.w);
 }
 

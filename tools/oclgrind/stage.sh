@@ -21,10 +21,11 @@ failed=()
 
 all_checks="--data-races --uninitialized --check-api"
 # What Oclgrind 21.10 cannot check (docs/oclgrind.md): its uninitialized-value plugin crashes
-# (SIGSEGV) on attention_windows, which `generate` runs too.
+# (SIGSEGV) on attention_windows, which `generate` runs too, and reports a false positive on
+# layernorm_rows (.lo/.hi unoptimised: tools/oclgrind/half_swizzle.cl).
 checks_for() {
   case "$1" in
-    attention) echo "--data-races --check-api" ;;
+    attention|layernorm|add_layernorm) echo "--data-races --check-api" ;;
     *) echo "$all_checks" ;;
   esac
 }
