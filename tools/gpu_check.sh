@@ -149,6 +149,7 @@ can_run=0
 [ -x "$sigcl" ] && [ -s "$out/devices.json" ] &&
   { [ -n "${gpu_index:-}" ] || [ "$quick" = 1 ]; } && can_run=1
 export SIGCL_CACHE_DIR="$out/cache"  # the tuning cache of this run, kept with its figures
+[ "$can_run" = 0 ] && record gpu failed 0 "no GPU OpenCL device: nothing measured"
 
 # --- ops test, perf, bench ------------------------------------------------------------------
 if [ "$can_run" = 1 ]; then
