@@ -7,9 +7,12 @@
 #             LeakSanitizer on, suppressions only for PoCL/LLVM/ocl-icd (fuzz/lsan.supp);
 #   fuzz      the libFuzzer harnesses (build-fuzz, clang-14) and fuzz/run.sh: every target on its
 #             committed corpus for SIGCL_FUZZ_SECONDS (default 30) seconds;
-#   format    tools/check-format.sh: the C++ sources against .clang-format (seconds).
+#   format    tools/check-format.sh: the C++ sources against .clang-format (seconds);
 #   python    `pip install .` into a fresh venv (build-python, scikit-build-core), then the pytest
-#             suite python/tests (the module against the CLI of the normal build).
+#             suite python/tests (the module against the CLI of the normal build);
+#   oclgrind  every op's small cases (each GEMM candidate forced) and a 2-step tiny-model generate
+#             under Oclgrind with its data-race / uninitialized / API checks, the generate
+#             compared with PoCL's (tools/oclgrind/stage.sh; uses ./build from normal).
 # Every stage runs even when an earlier one failed; the exit code is 1 if any did.
 # SIGCL_TEST_STAGES="normal sanitize" runs some of them.
 set -euo pipefail
@@ -36,6 +39,11 @@ sanitize() {
 
 format() {
   "$root/tools/check-format.sh"  # C++ sources against .clang-format (clang-format-14)
+}
+
+oclgrind() {
+  "$root/tools/build.sh"
+  "$root/tools/oclgrind/stage.sh"
 }
 
 fuzz() {
@@ -69,8 +77,8 @@ python() {
 "$root/tools/venv.sh"  # ONNX Runtime, for the tests that check sigcl against it (both suites)
 failed=()
 start=$SECONDS
-for stage in ${SIGCL_TEST_STAGES:-normal format python sanitize fuzz}; do
-  case "$stage" in normal|format|python|sanitize|fuzz) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
+for stage in ${SIGCL_TEST_STAGES:-normal format python oclgrind sanitize fuzz}; do
+  case "$stage" in normal|format|python|oclgrind|sanitize|fuzz) ;; *) echo "tools/test.sh: unknown stage '$stage'" >&2; exit 2 ;; esac
   t0=$SECONDS
   echo "== tools/test.sh: $stage"
   # A subshell with errexit ends the stage at its first failing command, not the script (an
