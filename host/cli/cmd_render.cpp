@@ -7,6 +7,7 @@
 #include "host/io/atomic_file.h"
 #include "host/io/gltf.h"
 #include "host/io/input_file.h"
+#include "host/io/smplx_model.h"
 #include "host/render/outputs.h"
 #include "host/render/scene.h"
 
@@ -34,7 +35,7 @@ void run(const Options& o) {
   const render::MotionFile motion = render::load_motion(o.npz);
   const motion::RestSkeleton skeleton = o.smplx_model.empty()
                                             ? motion::neutral_rest_skeleton()
-                                            : motion::load_smplx_model_skeleton(o.smplx_model);
+                                            : io::load_smplx_model_skeleton(o.smplx_model);
   render::Scene scene = render::make_scene(motion, skeleton);
   if (!o.summary.empty()) scene.highlights = render::load_highlights(o.summary, scene.frames);
   const std::string wav = o.audio.empty() ? "" : render::speech_wav(o.audio, render::kSpeechRate);

@@ -5,6 +5,7 @@
 #include "host/cli/mpi_world.h"
 #include "host/common/error.h"
 #include "host/io/atomic_file.h"
+#include "host/io/smplx_model.h"
 #include "host/pipeline/multi_device.h"
 #include "host/pipeline/scaled_generate.h"
 #include "host/runtime/failure.h"
@@ -40,7 +41,7 @@ void run_generate_scaled(const ScaledGenerate& g,
     info.untrained = model.untrained;
     const motion::RestSkeleton skeleton = g.smplx_model.empty()
                                               ? motion::neutral_rest_skeleton()
-                                              : motion::load_smplx_model_skeleton(g.smplx_model);
+                                              : io::load_smplx_model_skeleton(g.smplx_model);
     report = pipeline::generate_scaled(model, files, scaled, info, skeleton).dump();
   } catch (const std::exception& e) {
     if (world.size() == 1) throw;  // alone: the usual one line and exit code
