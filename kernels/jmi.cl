@@ -5,15 +5,16 @@
 // The plan (host/ops/jmi.h builds it once per generation):
 //   window_segments [B+1]  CSR: window b's segments are [window_segments[b], window_segments[b+1])
 //                          in application order (ascending s*, ties as given);
-//   segments [S, 8] int32  {ls, le, clip frame of ls, clip row, tau offset, first run, end run,
-//                           λ (float bits)}: the window-local frames [ls, le) the segment edits;
+//   segments [S, 7] int32  {ls, le, clip frame of ls, clip row, tau offset, first run, end run}:
+//                          the window-local frames [ls, le) the segment edits;
 //   runs [R, 2] int32      the active channels of a mask as maximal runs [c0, c1) (a mask's
 //                          adjacent active joints merge: the right hand's 15 joints are one run);
-//   clips [Σ N_m, 6J]      normalised rot6d; tau [Σ N_m] per clip frame.
+//   clips [Σ N_m, 6J]      normalised rot6d; tau [Σ N_m] per clip frame;
+//   lambda                 λ_inj, one value for the whole request (a kernel argument).
 // One work-item per (frame, window) applies that frame's segments in order, so overlapping
 // segments on the same joints compose exactly as the sequential reference; each run is blended
 // in vector pieces, touching only active channels.
-#define JMI_SEGMENT_INTS 8
+#define JMI_SEGMENT_INTS 7
 
 // x[0:n] = (1 − phi)·x + phi·g in float16, then float8 / float4 / scalar pieces: runs are often
 // one joint (6 channels), where a padded float16 costs 3× more (measured).
@@ -36,7 +37,8 @@ inline __attribute__((always_inline)) void jmi_blend_run(__global float* x,
 }
 
 __kernel void jmi_blend_frames(const int B, const int W, const int C, const int J,
-                               __global const int* window_segments, __global const int* segments,
+                               const float lambda, __global const int* window_segments,
+                               __global const int* segments,
                                __global const int* runs, __global const float* clips,
                                __global const float* tau, __global float* x0_hat,
                                const int x0_rpw, const int x0_roff) {
@@ -49,7 +51,7 @@ __kernel void jmi_blend_frames(const int B, const int W, const int C, const int 
     const int ls = seg[0], le = seg[1];
     if (f < ls || f >= le) continue;
     const int clip_frame = seg[2] + (f - ls);
-    const float phi = as_float(seg[7]) * tau[seg[4] + clip_frame];
+    const float phi = lambda * tau[seg[4] + clip_frame];
     __global const float* g = clips + (size_t)(seg[3] + clip_frame) * (6 * J);
     for (int r = seg[5]; r < seg[6]; ++r) {
       const int c0 = runs[2 * r];

@@ -134,8 +134,8 @@ TEST_CASE("device memory: a request too big for the budget runs in batches of wh
   CHECK(split.windows == whole.windows);
   for (std::size_t u = 0; u < r.utterances.size(); ++u) {
     CHECK(split.utterances[u].normalized == whole.utterances[u].normalized);  // bytes, not tolerance
-    REQUIRE(split.utterances[u].placements.size() == whole.utterances[u].placements.size());
-    for (const auto& p : split.utterances[u].placements) CHECK(p.tag.utterance == int(u));
+    REQUIRE(split.utterances[u].injections.size() == whole.utterances[u].injections.size());
+    for (const auto& p : split.utterances[u].injections) CHECK(p.utterance == int(u));
   }
   CHECK(split.device_peak_bytes <= limit_for(windows(193), r.steps, jmi));
 }

@@ -86,8 +86,8 @@ TEST_CASE("the device sampler equals the reference sampler on every golden case"
       // Where each tag landed, as the reference placed it (tag_start/tag_end are clipped).
       const auto starts = in.get("tag_start").as_int64(), ends = in.get("tag_end").as_int64();
       for (const auto& ut : got.utterances)
-        for (const auto& p : ut.placements) {
-          const int t = std::stoi(r.gestures[p.tag.clip].name.substr(3));
+        for (const auto& p : ut.injections) {
+          const int t = std::stoi(r.gestures[p.gesture].name.substr(3));
           CHECK(p.begin == starts[t]);
           CHECK(p.end == ends[t]);
         }
@@ -149,8 +149,8 @@ TEST_CASE("JMI with lambda 1 reproduces the clip on its active joints inside the
   r.utterances[1].tags.push_back({t, start, end});
   const auto res = tiny_pipeline().run(r);
   const auto& out = res.utterances[1];
-  REQUIRE(out.placements.size() == 1);
-  const auto& p = out.placements[0];
+  REQUIRE(out.injections.size() == 1);
+  const auto& p = out.injections[0];
   const auto& g = r.gestures[t];
   const auto& mean = tiny_pipeline().motion_mean();
   const auto& stdv = tiny_pipeline().motion_std();

@@ -119,23 +119,24 @@ TEST_CASE("JMI: word-midpoint timing, clipping to the utterance, s* order", "[jm
   CHECK(jmi::clip_start(0.0, 0.0, 10, 30) == -5);
 
   const std::vector<int> lengths = {100, 30};
-  std::vector<jmi::TagRequest> tags = {
-      {0, 0, 20, 1.2, 1.4, 0.65f, 10, 0},  // midpoint frame 39
-      {0, 1, 12, 0.1, 0.2, 0.65f, 10, 1},  // starts before frame 0: clipped
-      {1, 0, 20, 0.95, 0.95, 1.0f, 3, 2},  // runs past the end of its 30-frame utterance
-      {0, 1, 12, 1.1, 1.1, 0.65f, 10, 3},  // the same clip as tag 1, later than it, before tag 0
+  // {utterance, gesture, N_m, word start, word end, tag}
+  std::vector<jmi::Injection> tags = {
+      {0, 0, 20, 1.2, 1.4, 0},    // midpoint frame 39
+      {0, 1, 12, 0.1, 0.2, 1},    // starts before frame 0: clipped
+      {1, 0, 20, 0.95, 0.95, 2},  // runs past the end of its 30-frame utterance
+      {0, 1, 12, 1.1, 1.1, 3},    // the same clip as tag 1, later than it, before tag 0
   };
   const auto placements = jmi::place_tags(tags, lengths, 30);
   REQUIRE(placements.size() == 4);
-  CHECK(placements[0].tag.id == 1);
+  CHECK(placements[0].tag == 1);
   CHECK(placements[0].s_star == -1);  // midpoint frame 4.5 → 5, minus 6
   CHECK(placements[0].begin == 0);
   CHECK(placements[0].end == 11);
-  CHECK(placements[1].tag.id == 3);   // s* = 33 − 6 = 27, before 39 − 10 = 29
-  CHECK(placements[2].tag.id == 0);
+  CHECK(placements[1].tag == 3);  // s* = 33 − 6 = 27, before 39 − 10 = 29
+  CHECK(placements[2].tag == 0);
   CHECK(placements[2].s_star == 29);
   CHECK(placements[2].e_star == 49);
-  CHECK(placements[3].tag.utterance == 1);
+  CHECK(placements[3].utterance == 1);
   CHECK(placements[3].s_star == 19);
   CHECK(placements[3].end == 30);
   CHECK_FALSE(placements[3].empty());

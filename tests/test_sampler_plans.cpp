@@ -1,7 +1,6 @@
 // The host-side plans of the sampler ops: handshake pairs, the JMI plan builder, and the
 // argument checks every op makes before enqueuing anything.
 #include <catch2/catch.hpp>
-#include <cstring>
 
 #include "host/common/error.h"
 #include "host/ops/handshake.h"
@@ -23,18 +22,18 @@ TEST_CASE("handshake pairs link consecutive windows of one utterance", "[handsha
 
 TEST_CASE("the JMI plan crops tags to windows and orders them by s*", "[jmi]") {
   const int J = motion::kJoints, W = 196;
-  ops::JmiPlanBuilder b(3, W);
+  ops::JmiPlanBuilder b(3, W, 0.5f);
   const int clip40 = b.add_clip(std::vector<float>(40 * 6 * J, 1.0f), 40, 10);
   const int clip5 = b.add_clip(std::vector<float>(5 * 6 * J, 2.0f), 5, 10);
-  std::vector<float> m(J, 0.0f);
+  std::vector<std::uint8_t> m(J, 0);
   m[16] = 1;
   const int mask = b.add_mask(m);
   // Window 1 starts at global frame 166: the tag [150, 190) reaches it cut at its start.
-  b.add_tag(1, 166, 500, 170, 175, clip5, mask, 0.5f);  // given first, starts later
-  b.add_tag(1, 166, 500, 150, 190, clip40, mask, 0.65f);
-  b.add_tag(0, 0, 500, 150, 190, clip40, mask, 0.65f);
-  b.add_tag(2, 332, 500, 150, 190, clip40, mask, 0.65f);  // misses window 2: nothing added
-  b.add_tag(0, 0, 160, 150, 190, clip40, mask, 0.65f);    // cut by the utterance end (160)
+  b.add_tag(1, 166, 500, 170, 175, clip5, mask);  // given first, starts later
+  b.add_tag(1, 166, 500, 150, 190, clip40, mask);
+  b.add_tag(0, 0, 500, 150, 190, clip40, mask);
+  b.add_tag(2, 332, 500, 150, 190, clip40, mask);  // misses window 2: nothing added
+  b.add_tag(0, 0, 160, 150, 190, clip40, mask);    // cut by the utterance end (160)
   const ops::JmiPlan plan = b.build();
   REQUIRE(plan.segment_count() == 4);
   CHECK(plan.window_segments == std::vector<std::int32_t>{0, 2, 4, 4});
@@ -49,9 +48,8 @@ TEST_CASE("the JMI plan crops tags to windows and orders them by s*", "[jmi]") {
   CHECK(seg(2, ops::kSegClipFrame) == 16);
   CHECK(seg(3, ops::kSegLocalStart) == 4);
   CHECK(seg(3, ops::kSegClipRow) == 40);  // clip5 follows clip40's 40 rows
-  float lambda = 0;
-  std::memcpy(&lambda, &plan.segments[3 * ops::kJmiSegmentInts + ops::kSegLambda], 4);
-  CHECK(lambda == 0.5f);
+  CHECK(plan.lambda == 0.5f);  // the request's, once: not a segment field
+  CHECK(ops::kJmiSegmentInts == 7);
   CHECK(plan.runs == std::vector<std::int32_t>{96, 102});  // joint 16's six channels
   CHECK(seg(3, ops::kSegRunBegin) == 0);
   CHECK(seg(3, ops::kSegRunEnd) == 1);
@@ -64,15 +62,15 @@ TEST_CASE("the JMI plan crops tags to windows and orders them by s*", "[jmi]") {
 
 TEST_CASE("a JMI mask becomes maximal runs of active channels", "[jmi]") {
   const int J = motion::kJoints;
-  ops::JmiPlanBuilder b(1, 196);
-  std::vector<float> right(J, 0.0f), none(J, 0.0f);
+  ops::JmiPlanBuilder b(1, 196, 0.65f);
+  std::vector<std::uint8_t> right(J, 0), none(J, 0);
   for (int j : {14, 17, 40, 41, 54}) right[j] = 1;
   for (int j = 42; j < 54; ++j) right[j] = 1;
   CHECK(b.add_mask(right) == 0);
   CHECK(b.add_mask(none) == 1);
-  CHECK(b.add_mask(std::vector<float>(J, 1.0f)) == 2);
+  CHECK(b.add_mask(std::vector<std::uint8_t>(J, 1)) == 2);
   const int clip = b.add_clip(std::vector<float>(6 * J, 0.0f), 1, 10);
-  for (int m = 0; m < 3; ++m) b.add_tag(0, 0, 10, 0, 1, clip, m, 0.65f);
+  for (int m = 0; m < 3; ++m) b.add_tag(0, 0, 10, 0, 1, clip, m);
   const auto plan = b.build();
   // Joints 40–54 merge into one run; the empty mask has none; all joints are one run.
   CHECK(plan.runs == std::vector<std::int32_t>{84, 90, 102, 108, 240, 330, 0, 330});
@@ -81,22 +79,22 @@ TEST_CASE("a JMI mask becomes maximal runs of active channels", "[jmi]") {
     for (int f : {ops::kSegRunBegin, ops::kSegRunEnd})
       ranges.push_back(plan.segments[s * ops::kJmiSegmentInts + f]);
   CHECK(ranges == std::vector<std::int32_t>{0, 3, 3, 3, 3, 4});
-  std::vector<float> half(J, 0.0f);
-  half[3] = 0.5f;
-  CHECK_THROWS_AS(b.add_mask(half), InputError);
+  std::vector<std::uint8_t> two(J, 0);
+  two[3] = 2;
+  CHECK_THROWS_AS(b.add_mask(two), InputError);
 }
 
 TEST_CASE("the JMI plan refuses inconsistent tags", "[jmi]") {
   const int J = motion::kJoints;
-  ops::JmiPlanBuilder b(2, 196);
+  ops::JmiPlanBuilder b(2, 196, 0.65f);
   const int clip = b.add_clip(std::vector<float>(10 * 6 * J, 0.0f), 10, 10);
-  const int mask = b.add_mask(std::vector<float>(J, 1.0f));
+  const int mask = b.add_mask(std::vector<std::uint8_t>(J, 1));
   CHECK_THROWS_AS(b.add_clip(std::vector<float>(7, 0.0f), 10, 10), InputError);
-  CHECK_THROWS_AS(b.add_mask(std::vector<float>(3, 1.0f)), InputError);
-  CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 9, clip, mask, 0.65f), InputError);   // not 10 frames
-  CHECK_THROWS_AS(b.add_tag(2, 0, 100, 0, 10, clip, mask, 0.65f), InputError);  // no window 2
-  CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 10, clip + 1, mask, 0.65f), InputError);
-  CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 10, clip, mask, 1.5f), InputError);
+  CHECK_THROWS_AS(b.add_mask(std::vector<std::uint8_t>(3, 1)), InputError);
+  CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 9, clip, mask), InputError);   // not 10 frames
+  CHECK_THROWS_AS(b.add_tag(2, 0, 100, 0, 10, clip, mask), InputError);  // no window 2
+  CHECK_THROWS_AS(b.add_tag(0, 0, 100, 0, 10, clip + 1, mask), InputError);
+  CHECK_THROWS_AS(ops::JmiPlanBuilder(2, 196, 1.5f), InputError);
 }
 
 TEST_CASE("ops refuse undersized buffers before enqueuing", "[ops]") {

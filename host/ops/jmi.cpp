@@ -1,7 +1,6 @@
 #include "host/ops/jmi.h"
 
 #include <algorithm>
-#include <cstring>
 
 #include "host/ops/launch.h"
 
@@ -20,8 +19,9 @@ cl::Buffer upload_nonempty(cl::Context& ctx, const std::vector<T>& v) {
 
 }  // namespace
 
-JmiPlanBuilder::JmiPlanBuilder(int batch, int window, int joints)
-    : batch_(batch), window_(window), joints_(joints), mask_runs_{0} {
+JmiPlanBuilder::JmiPlanBuilder(int batch, int window, float lambda, int joints)
+    : batch_(batch), window_(window), joints_(joints), lambda_(lambda), mask_runs_{0} {
+  require(lambda >= 0.0f && lambda <= 1.0f, kBuilder, "lambda must be in [0, 1]");
   require_positive(kBuilder, "batch", batch);
   require_positive(kBuilder, "window", window);
   require_positive(kBuilder, "joints", joints);
@@ -44,13 +44,13 @@ int JmiPlanBuilder::add_clip(const std::vector<float>& g_norm, int frames, int b
   return int(clip_frames_.size()) - 1;
 }
 
-int JmiPlanBuilder::add_mask(const std::vector<float>& mask) {
+int JmiPlanBuilder::add_mask(const std::vector<std::uint8_t>& mask) {
   require(mask.size() == std::size_t(joints_), kBuilder,
           "mask holds " + std::to_string(mask.size()) +
               " values, expected J = " + std::to_string(joints_));
-  for (float m : mask) require(m == 0.0f || m == 1.0f, kBuilder, "mask values must be 0 or 1");
+  for (std::uint8_t m : mask) require(m <= 1, kBuilder, "mask values must be 0 or 1");
   for (int j = 0; j < joints_; ++j) {
-    if (mask[j] == 0.0f) continue;
+    if (mask[j] == 0) continue;
     const bool extends = int(runs_.size()) > 2 * mask_runs_.back() && runs_.back() == 6 * j;
     if (extends)
       runs_.back() = 6 * (j + 1);
@@ -62,7 +62,7 @@ int JmiPlanBuilder::add_mask(const std::vector<float>& mask) {
 }
 
 void JmiPlanBuilder::add_tag(int batch_index, int window_start, int utterance_frames, int s_star,
-                             int e_star, int clip, int mask, float lambda) {
+                             int e_star, int clip, int mask) {
   require(batch_index >= 0 && batch_index < batch_, kBuilder,
           "batch index " + std::to_string(batch_index) + " outside [0, " + std::to_string(batch_) +
               ")");
@@ -73,7 +73,6 @@ void JmiPlanBuilder::add_tag(int batch_index, int window_start, int utterance_fr
   require(e_star - s_star == clip_frames_[clip], kBuilder,
           "tag [" + std::to_string(s_star) + ", " + std::to_string(e_star) +
               ") does not span its clip's " + std::to_string(clip_frames_[clip]) + " frames");
-  require(lambda >= 0.0f && lambda <= 1.0f, kBuilder, "lambda must be in [0, 1]");
   require(utterance_frames >= 0, kBuilder, "utterance_frames must be ≥ 0");
   const int start = std::max({s_star, 0, window_start});
   const int end = std::min({e_star, utterance_frames, window_start + window_});
@@ -86,7 +85,6 @@ void JmiPlanBuilder::add_tag(int batch_index, int window_start, int utterance_fr
   p.record[kSegTauOffset] = clip_rows_[clip];
   p.record[kSegRunBegin] = mask_runs_[mask];
   p.record[kSegRunEnd] = mask_runs_[mask + 1];
-  std::memcpy(&p.record[kSegLambda], &lambda, sizeof(float));
   pending_.push_back(p);
 }
 
@@ -99,6 +97,7 @@ JmiPlan JmiPlanBuilder::build() const {
   plan.batch = batch_;
   plan.window = window_;
   plan.joints = joints_;
+  plan.lambda = lambda_;
   plan.runs = runs_;
   plan.clips = clips_;
   plan.tau = tau_;
@@ -118,6 +117,7 @@ JmiDevicePlan upload_jmi_plan(cl::Context& ctx, const JmiPlan& plan) {
   d.batch = plan.batch;
   d.window = plan.window;
   d.joints = plan.joints;
+  d.lambda = plan.lambda;
   d.segment_count = plan.segment_count();
   d.window_segments = ctx.upload(plan.window_segments);
   d.segments = upload_nonempty(ctx, plan.segments);
@@ -136,8 +136,8 @@ void jmi_blend(cl::Context& ctx, const JmiDevicePlan& plan, const cl::Buffer& x0
   require_layout(op, "x0_hat", x0_layout, plan.window);
   require_elements(op, "x0_hat", x0_hat, std::size_t(x0_layout.rows(plan.batch)) * C);
   cl::Kernel& k = ctx.cached_kernel("jmi.cl", "jmi_blend_frames");
-  k.args(plan.batch, plan.window, C, plan.joints, plan.window_segments, plan.segments, plan.runs,
-         plan.clips, plan.tau, x0_hat, x0_layout.rows_per_window, x0_layout.row_offset);
+  k.args(plan.batch, plan.window, C, plan.joints, plan.lambda, plan.window_segments, plan.segments,
+         plan.runs, plan.clips, plan.tau, x0_hat, x0_layout.rows_per_window, x0_layout.row_offset);
   ctx.launch(k, cl::Range(plan.window, plan.batch), cl::Range(32, 1));
 }
 

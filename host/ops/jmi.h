@@ -2,9 +2,10 @@
 // Joint Motion Integration (docs/design.md#jmi, docs/sampling.md "JMI"): the masked blend of
 // gesture clips into x0_hat, for every window of the batch in one launch.
 //
-// The sampler describes a generation once with a JmiPlanBuilder (clips, masks, tags placed on
-// utterances and windows), uploads the plan, and calls jmi_blend on x0_hat at every iteration
-// the mode asks for.
+// The pipeline describes a device batch once with a JmiPlanBuilder (clips, masks, and the
+// request's jmi::Injection records cropped per window), uploads the plan, and the sampler calls
+// jmi_blend on x0_hat at every iteration the mode asks for. λ_inj is one value per request: a
+// kernel argument, not a segment field.
 #include <cstdint>
 #include <vector>
 
@@ -23,7 +24,6 @@ enum JmiSegmentField {
   kSegTauOffset,       // index of the clip's tau[0] in `tau`
   kSegRunBegin,        // the mask's active-channel runs: [run begin, run end) of `runs`
   kSegRunEnd,
-  kSegLambda,  // λ_inj, as the bits of a float
   kJmiSegmentInts
 };
 
@@ -32,6 +32,7 @@ struct JmiPlan {
   int batch = 0;   // B
   int window = 0;  // W
   int joints = motion::kJoints;
+  float lambda = 0;  // λ_inj of the request, for every segment
   std::vector<std::int32_t> window_segments;  // [B+1] CSR over segments, per window in order
   std::vector<std::int32_t> segments;         // [S, kJmiSegmentInts]
   std::vector<std::int32_t> runs;             // [R, 2]: active channels [c0, c1) per mask
@@ -42,19 +43,21 @@ struct JmiPlan {
 
 class JmiPlanBuilder {
  public:
-  JmiPlanBuilder(int batch, int window, int joints = motion::kJoints);
+  // `lambda`: the request's λ_inj in [0, 1].
+  JmiPlanBuilder(int batch, int window, float lambda, int joints = motion::kJoints);
 
   // A clip G_norm [frames, 6J] (row-major, normalised) with its profile
   // tau[i] = clamp(min(i+1, frames−i)/(b_blend+1), 0, 1). Returns its index.
   int add_clip(const std::vector<float>& g_norm, int frames, int b_blend);
-  // A per-joint mask [J] of 0/1, kept as runs of active channels. Returns its index.
-  int add_mask(const std::vector<float>& mask);
+  // A per-joint mask [J] of 0/1 (as a Gesture holds it), kept as runs of active channels.
+  // Returns its index.
+  int add_mask(const std::vector<std::uint8_t>& mask);
   // One tag, placed at clip frames [s_star, e_star) of an utterance of `utterance_frames`
   // frames (e_star − s_star must be the clip's length), applied to the window at batch index
   // `batch_index` whose global start is `window_start`. Adds the crop [s*, e*) ∩ [0, L) ∩
   // [T_w, T_w + W); a window the tag does not meet gets nothing.
   void add_tag(int batch_index, int window_start, int utterance_frames, int s_star, int e_star,
-               int clip, int mask, float lambda);
+               int clip, int mask);
 
   // Segments of each window ordered by s* (ties: the order add_tag saw them).
   JmiPlan build() const;
@@ -65,6 +68,7 @@ class JmiPlanBuilder {
     std::int32_t record[kJmiSegmentInts];
   };
   int batch_, window_, joints_;
+  float lambda_;
   std::vector<float> clips_, tau_;
   std::vector<std::int32_t> runs_;
   std::vector<int> clip_rows_, clip_frames_;  // per clip: first row, length
@@ -75,6 +79,7 @@ class JmiPlanBuilder {
 // A plan on the device; buffers are never empty (OpenCL refuses size 0), counts say what is used.
 struct JmiDevicePlan {
   int batch = 0, window = 0, joints = motion::kJoints, segment_count = 0;
+  float lambda = 0;
   cl::Buffer window_segments, segments, runs, clips, tau;
 };
 JmiDevicePlan upload_jmi_plan(cl::Context& ctx, const JmiPlan& plan);

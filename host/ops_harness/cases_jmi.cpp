@@ -16,7 +16,6 @@ constexpr int kBlend = 10;  // B_blend
 
 struct Tag {
   int utterance, s_star, clip, mask;
-  float lambda;
 };
 
 struct Scenario {
@@ -28,6 +27,7 @@ struct Scenario {
   std::vector<int> clip_frames;
   std::vector<std::vector<int>> mask_joints;
   std::vector<Tag> tags;  // in the order they were given
+  float lambda = 0.65f;   // λ_inj, the request's
   int B() const { return int(window_k.size()); }
   int window_start(int b) const { return window_k[b] * (W - H); }
   RowLayout layout() const { return with_token ? RowLayout::with_token(W) : RowLayout::plain(W); }
@@ -36,14 +36,14 @@ struct Scenario {
 std::vector<float> clip_data(int clip, int frames) {
   return random_floats(std::size_t(frames) * kRot, 200 + clip, -2, 2);
 }
-std::vector<float> mask_values(const std::vector<int>& joints) {
-  std::vector<float> m(kJ, 0.0f);
-  for (int j : joints) m[j] = 1.0f;
+std::vector<std::uint8_t> mask_values(const std::vector<int>& joints) {
+  std::vector<std::uint8_t> m(kJ, 0);
+  for (int j : joints) m[j] = 1;
   return m;
 }
 
 JmiPlan build_plan(const Scenario& s) {
-  JmiPlanBuilder builder(s.B(), s.W);
+  JmiPlanBuilder builder(s.B(), s.W, s.lambda);
   for (int c = 0; c < int(s.clip_frames.size()); ++c)
     builder.add_clip(clip_data(c, s.clip_frames[c]), s.clip_frames[c], kBlend);
   for (const auto& m : s.mask_joints) builder.add_mask(mask_values(m));
@@ -51,7 +51,7 @@ JmiPlan build_plan(const Scenario& s) {
     for (const Tag& t : s.tags)
       if (t.utterance == s.window_utterance[b])
         builder.add_tag(b, s.window_start(b), s.utterance_frames[t.utterance], t.s_star,
-                        t.s_star + s.clip_frames[t.clip], t.clip, t.mask, t.lambda);
+                        t.s_star + s.clip_frames[t.clip], t.clip, t.mask);
   return builder.build();
 }
 
@@ -77,9 +77,9 @@ void jmi_reference(const Scenario& s, std::vector<float>& x0, std::vector<char>&
         const int i = gf - t.s_star;
         const float tau =
             float(std::clamp(double(std::min(i + 1, N - i)) / (kBlend + 1), 0.0, 1.0));
-        const float phi = t.lambda * tau;
+        const float phi = s.lambda * tau;
         for (int c = 0; c < kRot; ++c) {
-          if (m[c / 6] == 0.0f) continue;
+          if (m[c / 6] == 0) continue;
           const std::size_t k = (std::size_t(b) * l.rows_per_window + l.row_offset + f) * s.C + c;
           x0[k] = (1.0f - phi) * x0[k] + phi * g[std::size_t(i) * kRot + c];
           edited[k] = 1;
@@ -147,11 +147,8 @@ Scenario edge_scenario(bool with_token) {
   s.window_k = {0, 2, 0, 0, 1};
   s.clip_frames = {40, 30, 20, 31};
   s.mask_joints = {{16, 18, 20, 13}, {13, 16, 18, 20, 22, 9}, {0, 1, 2, 3, 16, 54}};
-  s.tags = {{0, 170, 1, 1, 0.65f},
-            {0, 150, 0, 0, 0.65f},
-            {0, 150, 3, 2, 0.8f},
-            {1, -5, 2, 0, 1.0f},
-            {0, 440, 1, 1, 0.3f}};
+  s.tags = {{0, 170, 1, 1}, {0, 150, 0, 0}, {0, 150, 3, 2}, {1, -5, 2, 0}, {0, 440, 1, 1}};
+  s.lambda = 0.8f;  // not the default: a λ lost on the way to the kernel shows
   return s;
 }
 
@@ -173,7 +170,7 @@ Scenario dense_scenario(int utterances, int windows) {
       s.window_k.push_back(k);
     }
     for (int t = 0, start = 20; start < L; ++t, start += 90)
-      s.tags.push_back({u, start, t % 2, t % 2, 0.65f});
+      s.tags.push_back({u, start, t % 2, t % 2});
   }
   return s;
 }

@@ -226,11 +226,10 @@ std::string summary_json(const PreparedRequest& prepared, const Result& result, 
   const auto& pu = prepared.utterances[u];
   const auto& out = result.utterances[u];
   const int L = prepared.request.utterances[u].frames;
-  // Placements come in application order; tag.id is the tag's index in the utterance.
-  std::vector<const jmi::Placement*> placement_of(pu.injected.size(), nullptr);
-  for (const auto& pl : out.placements)
-    if (pl.tag.id >= 0 && std::size_t(pl.tag.id) < placement_of.size())
-      placement_of[pl.tag.id] = &pl;
+  // Injections come in application order; Injection::tag is the tag's index in the utterance.
+  std::vector<const jmi::Injection*> placement_of(pu.injected.size(), nullptr);
+  for (const auto& pl : out.injections)
+    if (pl.tag >= 0 && std::size_t(pl.tag) < placement_of.size()) placement_of[pl.tag] = &pl;
   nlohmann::json gestures = nlohmann::json::array();
   for (std::size_t i = 0; i < pu.injected.size(); ++i) {
     const auto& inj = pu.injected[i];
@@ -244,7 +243,7 @@ std::string summary_json(const PreparedRequest& prepared, const Result& result, 
       g["word_index"] = *inj.word_index;
       g["word"] = inj.word;
     }
-    if (const jmi::Placement* pl = placement_of[i]) {
+    if (const jmi::Injection* pl = placement_of[i]) {
       g["frames"] = {pl->begin, pl->end};
       g["clip_start_frame"] = pl->s_star;
       g["applied"] = !pl->empty() && info.options.mode != JmiMode::none && !inj.empty_mask;

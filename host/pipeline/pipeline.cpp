@@ -157,6 +157,25 @@ std::vector<std::vector<float>> normalized_clips(const Request& r, const std::ve
   return out;
 }
 
+// The request's injection records, every tag of every utterance placed once.
+std::vector<jmi::Injection> request_injections(const Request& r, const std::vector<int>& lengths,
+                                               int fps) {
+  std::vector<jmi::Injection> tags;
+  for (std::size_t u = 0; u < r.utterances.size(); ++u)
+    for (std::size_t i = 0; i < r.utterances[u].tags.size(); ++i) {
+      const auto& t = r.utterances[u].tags[i];
+      jmi::Injection inj;
+      inj.utterance = static_cast<int>(u);
+      inj.gesture = t.gesture;
+      inj.clip_frames = r.gestures[t.gesture].frames;
+      inj.word_start = t.start;
+      inj.word_end = t.end;
+      inj.tag = static_cast<int>(i);
+      tags.push_back(inj);
+    }
+  return jmi::place_tags(std::move(tags), lengths, fps);
+}
+
 }  // namespace
 
 Pipeline::Pipeline(cl::Context& ctx, const model_io::Model& model)
@@ -197,8 +216,9 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
                                                device_budget(denoiser_.context().device()));
   const auto clips = tagged && r.mode != JmiMode::none ? normalized_clips(r, mean_, std_)
                                                        : std::vector<std::vector<float>>{};
+  const std::vector<jmi::Injection> injections = request_injections(r, lengths, cfg.fps);
   if (memory.batches.size() == 1) {
-    Result result = run_batch(r, clips, memory.batches[0], progress);
+    Result result = run_batch(r, clips, injections, memory.batches[0], progress);
     result.device_peak_bytes = memory.peak_bytes;
     return result;
   }
@@ -216,7 +236,7 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
   for (int b = 0; b < result.device_batches; ++b) {
     std::function<void(int, int)> step;
     if (progress) step = [&progress, b, total, k = r.steps](int done, int) { progress(b * k + done, total); };
-    Result part = run_batch(r, clips, memory.batches[b], step);
+    Result part = run_batch(r, clips, injections, memory.batches[b], step);
     for (std::size_t i = 0; i < memory.batches[b].size(); ++i)
       result.utterances[memory.batches[b][i]] = std::move(part.utterances[i]);
     result.windows.insert(result.windows.end(), part.windows.begin(), part.windows.end());
@@ -229,6 +249,7 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
 }
 
 Result Pipeline::run_batch(const Request& r, const std::vector<std::vector<float>>& clips,
+                           const std::vector<jmi::Injection>& injections,
                            const std::vector<int>& sel,
                            const std::function<void(int, int)>& progress) const {
   const auto& cfg = config();
@@ -250,42 +271,36 @@ Result Pipeline::run_batch(const Request& r, const std::vector<std::vector<float
   result.windows_count = B;
   const WindowInputs in = window_inputs(r, sel, plan, cfg);
 
-  // JMI: place every tag, then describe the crops per window for the device blend. Positions
-  // in this batch index `lengths`; the result names utterances by their request index.
-  std::vector<jmi::TagRequest> tag_requests;
-  for (int u = 0; u < n; ++u)
-    for (std::size_t i = 0; i < r.utterances[sel[u]].tags.size(); ++i) {
-      const auto& t = r.utterances[sel[u]].tags[i];
-      tag_requests.push_back({u, t.gesture, r.gestures[t.gesture].frames, t.start, t.end,
-                              r.lambda, r.blend, static_cast<int>(i)});
-    }
-  const auto placements = jmi::place_tags(tag_requests, lengths, cfg.fps);
+  // JMI: this batch's injections, cropped per window for the device blend. Positions in this
+  // batch index `lengths`; the records name utterances by their request index.
+  std::vector<int> local_of(r.utterances.size(), -1);
+  for (int u = 0; u < n; ++u) local_of[sel[u]] = u;
   result.utterances.resize(sel.size());
-  for (const auto& p : placements) {
-    jmi::Placement named = p;
-    named.tag.utterance = sel[p.tag.utterance];
-    result.utterances[p.tag.utterance].placements.push_back(named);
-  }
+  bool injects = false;
+  for (const auto& inj : injections)
+    if (local_of[inj.utterance] >= 0) {
+      result.utterances[local_of[inj.utterance]].injections.push_back(inj);
+      injects = true;
+    }
 
   std::unique_ptr<ops::JmiDevicePlan> jmi_plan;
-  if (r.mode != JmiMode::none && !placements.empty()) {
-    ops::JmiPlanBuilder builder(B, W);
+  if (r.mode != JmiMode::none && injects) {
+    ops::JmiPlanBuilder builder(B, W, r.lambda);
     std::vector<int> clip_of(r.gestures.size()), mask_of(r.gestures.size());
-    const std::vector<float> all_joints(motion::kJoints, 1.0f);
+    const std::vector<std::uint8_t> all_joints(motion::kJoints, 1);
     const int shared_mask = r.mode == JmiMode::all_joints ? builder.add_mask(all_joints) : -1;
     for (std::size_t g = 0; g < r.gestures.size(); ++g) {
       const auto& gs = r.gestures[g];
       clip_of[g] = builder.add_clip(clips[g], gs.frames, r.blend);
-      mask_of[g] = shared_mask >= 0
-                       ? shared_mask
-                       : builder.add_mask(std::vector<float>(gs.mask.begin(), gs.mask.end()));
+      mask_of[g] = shared_mask >= 0 ? shared_mask : builder.add_mask(gs.mask);
     }
-    for (const auto& p : placements) {
-      const int u = p.tag.utterance, first = plan.first_slot[u];
-      for (int b = first; b < first + plan.window_count[u]; ++b)  // the utterance's windows
-        builder.add_tag(b, plan.slots[b].start, lengths[u], p.s_star, p.e_star,
-                        clip_of[p.tag.clip], mask_of[p.tag.clip], p.tag.lambda);
-    }
+    for (int u = 0; u < n; ++u)
+      for (const auto& inj : result.utterances[u].injections) {
+        const int first = plan.first_slot[u];
+        for (int b = first; b < first + plan.window_count[u]; ++b)  // the utterance's windows
+          builder.add_tag(b, plan.slots[b].start, lengths[u], inj.s_star, inj.e_star,
+                          clip_of[inj.gesture], mask_of[inj.gesture]);
+      }
     jmi_plan = std::make_unique<ops::JmiDevicePlan>(ops::upload_jmi_plan(ctx, builder.build()));
   }
 

@@ -65,8 +65,9 @@ struct Timings {
 struct UtteranceResult {
   std::vector<float> normalized;  // [L, C], the final sample in model units
   std::vector<float> motion;      // [L, C], denormalised: x·std + mean
-  // This utterance's tags in application order; tag.id is the tag's index in Utterance::tags.
-  std::vector<jmi::Placement> placements;
+  // This utterance's injections in application order (the request's records, placed once);
+  // Injection::tag is the tag's index in Utterance::tags.
+  std::vector<jmi::Injection> injections;
 };
 
 struct Result {
@@ -101,8 +102,10 @@ class Pipeline {
 
  private:
   Pipeline(cl::Context& ctx, const model_io::Model& model, std::size_t memory_before);
-  // `clips`: the request's gestures normalised once (empty when nothing is injected).
+  // `clips`: the request's gestures normalised once (empty when nothing is injected);
+  // `injections`: the request's tags placed once (jmi::place_tags), all utterances.
   Result run_batch(const Request& request, const std::vector<std::vector<float>>& clips,
+                   const std::vector<jmi::Injection>& injections,
                    const std::vector<int>& utterances,
                    const std::function<void(int, int)>& progress) const;
 
