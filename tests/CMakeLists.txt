@@ -35,12 +35,15 @@ set(SIGCL_VENV_PYTHON ${CMAKE_SOURCE_DIR}/.venv/bin/python)
 add_test(NAME eval_metrics
   COMMAND ${SIGCL_VENV_PYTHON} -m pytest -q -p no:cacheprovider tools/tests/test_eval.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(eval_metrics PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+# librosa's numba functions cache their machine code: one cache per test (two processes filling
+# the venv's shared cache at once left entries that later segfaulted when loaded).
+set_tests_properties(eval_metrics PROPERTIES ENVIRONMENT
+  "PYTHONDONTWRITEBYTECODE=1;NUMBA_CACHE_DIR=${CMAKE_BINARY_DIR}/numba-cache/eval_metrics")
 add_test(NAME reproduce_smoke
   COMMAND ${SIGCL_VENV_PYTHON} -m pytest -q -p no:cacheprovider tools/tests/test_reproduce.py
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(reproduce_smoke PROPERTIES
-  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;SIGCL_CLI=$<TARGET_FILE:sigcl>")
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;SIGCL_CLI=$<TARGET_FILE:sigcl>;NUMBA_CACHE_DIR=${CMAKE_BINARY_DIR}/numba-cache/reproduce_smoke")
 # sigcl render and the glTF export (tests/test_render.cpp), and the checks of its outputs in real
 # clients: ffprobe, headless Chromium and Blender (tests/render/).
 target_link_libraries(sigcl_tests PRIVATE sigcl_render)
