@@ -62,8 +62,8 @@ std::string float_wav(const std::vector<float>& samples, int rate, int channels,
                       const std::string& name) {
   if (channels < 1) throw InputError(name + ": channels must be at least 1");
   if (samples.size() % static_cast<std::size_t>(channels) != 0)
-    throw InputError(name + ": " + std::to_string(samples.size()) +
-                     " samples do not split into " + std::to_string(channels) + " channels");
+    throw InputError(name + ": " + std::to_string(samples.size()) + " samples do not split into " +
+                     std::to_string(channels) + " channels");
   if (rate < 1) throw InputError(name + ": sample_rate must be given (a positive rate in Hz)");
   const std::uint64_t data_bytes = samples.size() * 4;
   if (data_bytes > 0xffffffffull - 36) throw InputError(name + ": too many samples for one WAV");

@@ -12,8 +12,8 @@ StepFlops step_flops(const model_io::Config& cfg, int B, int N) {
   const double tokens = N + 1.0, rows = B * tokens;
   StepFlops f;
   f.linear = linear(frames, C, cfg.d_motion) + linear(frames, D, C);
-  const double per_layer = linear(rows, D, 3 * D) + linear(rows, D, D) +
-                           linear(rows, D, cfg.d_ff) + linear(rows, cfg.d_ff, D);
+  const double per_layer = linear(rows, D, 3 * D) + linear(rows, D, D) + linear(rows, D, cfg.d_ff) +
+                           linear(rows, cfg.d_ff, D);
   f.linear += cfg.n_layers * per_layer;
   // Per head: 2·T²·head_dim for Q·Kᵀ and as much for P·V; summed over heads, 4·T²·D.
   f.attention = cfg.n_layers * B * 4.0 * tokens * tokens * D;

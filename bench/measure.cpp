@@ -243,7 +243,8 @@ BenchReport run_bench(const BenchOptions& o, const std::function<void(const std:
           const std::size_t v = rep % 2 ? n - 1 - i : i;
           round_seconds += timed_run(ctx, pipe, requests[s][v], series[s][v]);
         }
-        if (n == 2) overhead[s].push_back(series[s][1].seconds.back() / series[s][0].seconds.back());
+        if (n == 2)
+          overhead[s].push_back(series[s][1].seconds.back() / series[s][0].seconds.back());
       }
       // --budget is per record: a round holds runs_per_round of them.
       if (rep == 0 && round_seconds > 0)
@@ -255,9 +256,10 @@ BenchReport run_bench(const BenchOptions& o, const std::function<void(const std:
     }
     for (std::size_t s = 0; s < shapes.size(); ++s)
       for (std::size_t v = 0; v < series[s].size(); ++v) {
-        Record rec = make_record(series[s][v], cfg, frames_of(cfg, shapes[s]), K,
-                                 v == 0 ? 0 : o.jmi_tags);
-        rec.profile = profile_run(prof_ctx, prof_pipe, requests[s][v], std::min(K, o.profile_steps));
+        Record rec =
+            make_record(series[s][v], cfg, frames_of(cfg, shapes[s]), K, v == 0 ? 0 : o.jmi_tags);
+        rec.profile =
+            profile_run(prof_ctx, prof_pipe, requests[s][v], std::min(K, o.profile_steps));
         if (v == 1) rec.jmi_overhead = spread_of(overhead[s]);
         report.records.push_back(std::move(rec));
       }
@@ -285,8 +287,9 @@ void serve(const BenchOptions& o, std::istream& in, std::ostream& out) {
   out << nlohmann::json{{"device", {{"name", dev.name}, {"platform", dev.platform_name}}},
                         {"untrained", model.untrained},
                         {"frames", frames_of(cfg, spec)},
-                        {"windows", sampler::plan_windows({frames_of(cfg, spec)}, {0}, cfg.window,
-                                                          cfg.overlap).batch()},
+                        {"windows",
+                         sampler::plan_windows({frames_of(cfg, spec)}, {0}, cfg.window, cfg.overlap)
+                             .batch()},
                         {"peak", {{"gflops", peak.gflops}, {"gbps", peak.gbps}}}}
              .dump()
       << std::endl;

@@ -23,8 +23,8 @@ struct BenchOptions {
   double seconds = 0;           // > 0: one utterance of this many seconds instead
   int jmi_tags = 0;             // > 0: every run is also made with this many tags, interleaved
   int repeats = 3;
-  double budget_seconds = 60;   // per (windows, steps): fewer repeats when they would not fit
-  int profile_steps = 20;       // steps of the profiled run, at most K
+  double budget_seconds = 60;  // per (windows, steps): fewer repeats when they would not fit
+  int profile_steps = 20;      // steps of the profiled run, at most K
   std::string device;
   std::uint64_t seed = 0;
 };
@@ -42,15 +42,15 @@ struct KernelTime {
 
 // Work summed over a group of kernels, to relate their time to the peak.
 struct KernelGroup {
-  std::string name;    // "linear" (every gemm_* label) or "attention"
+  std::string name;  // "linear" (every gemm_* label) or "attention"
   double seconds = 0;
   double flops = 0;
 };
 
 struct Profile {
-  int steps = 0;              // the profiled run's K (≤ the record's)
-  double wall_seconds = 0;    // conditioning → copy-back, with profiling on
-  double kernel_seconds = 0;  // Σ device time of all kernels
+  int steps = 0;                    // the profiled run's K (≤ the record's)
+  double wall_seconds = 0;          // conditioning → copy-back, with profiling on
+  double kernel_seconds = 0;        // Σ device time of all kernels
   std::vector<KernelTime> kernels;  // by seconds, largest first
   std::vector<KernelGroup> groups;
 };

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-
 namespace sigcl::bench {
 namespace {
 
@@ -67,48 +66,48 @@ nlohmann::json to_json(const BenchReport& rep) {
   nlohmann::json records = nlohmann::json::array();
   for (const auto& r : rep.records) records.push_back(record_json(r));
   nlohmann::json samples = nlohmann::json::array();
-  for (const auto& p : rep.peak_samples) samples.push_back({{"gflops", p.gflops}, {"gbps", p.gbps}});
-  return {
-      {"format", "sigcl-bench-1"},
-      {"tool", "sigcl"},
-      {"device",
-       {{"name", rep.device},
-        {"platform", rep.platform},
-        {"type", rep.device_type},
-        {"compute_units", rep.compute_units}}},
-      {"model",
-       {{"path", o.model},
-        {"parameters", rep.parameters},
-        {"untrained", rep.untrained},
-        {"d_model", c.d_model},
-        {"d_motion", c.d_motion},
-        {"d_audio", c.d_audio},
-        {"d_text", c.d_text},
-        {"n_layers", c.n_layers},
-        {"n_heads", c.n_heads},
-        {"d_ff", c.d_ff},
-        {"d_global", c.d_global},
-        {"feature_dim", c.feature_dim},
-        {"window", c.window},
-        {"overlap", c.overlap},
-        {"diffusion_steps", c.diffusion_steps},
-        {"vocab_size", c.vocab_size}}},
-      {"untrained", rep.untrained},
-      {"load_seconds", rep.load_seconds},
-      {"setup_seconds", rep.setup_seconds},
-      {"compile_seconds", rep.warmup_seconds},
-      {"peak", {{"gflops", rep.peak.gflops}, {"gbps", rep.peak.gbps}, {"samples", samples}}},
-      {"flops_formula", kFlopsFormula},
-      {"options",
-       {{"steps", o.steps},
-        {"windows", o.seconds > 0 ? nlohmann::json(nullptr) : nlohmann::json(o.windows)},
-        {"seconds", o.seconds},
-        {"jmi_tags", o.jmi_tags},
-        {"repeats", o.repeats},
-        {"budget_seconds", o.budget_seconds},
-        {"profile_steps", o.profile_steps},
-        {"seed", o.seed}}},
-      {"records", records}};
+  for (const auto& p : rep.peak_samples)
+    samples.push_back({{"gflops", p.gflops}, {"gbps", p.gbps}});
+  return {{"format", "sigcl-bench-1"},
+          {"tool", "sigcl"},
+          {"device",
+           {{"name", rep.device},
+            {"platform", rep.platform},
+            {"type", rep.device_type},
+            {"compute_units", rep.compute_units}}},
+          {"model",
+           {{"path", o.model},
+            {"parameters", rep.parameters},
+            {"untrained", rep.untrained},
+            {"d_model", c.d_model},
+            {"d_motion", c.d_motion},
+            {"d_audio", c.d_audio},
+            {"d_text", c.d_text},
+            {"n_layers", c.n_layers},
+            {"n_heads", c.n_heads},
+            {"d_ff", c.d_ff},
+            {"d_global", c.d_global},
+            {"feature_dim", c.feature_dim},
+            {"window", c.window},
+            {"overlap", c.overlap},
+            {"diffusion_steps", c.diffusion_steps},
+            {"vocab_size", c.vocab_size}}},
+          {"untrained", rep.untrained},
+          {"load_seconds", rep.load_seconds},
+          {"setup_seconds", rep.setup_seconds},
+          {"compile_seconds", rep.warmup_seconds},
+          {"peak", {{"gflops", rep.peak.gflops}, {"gbps", rep.peak.gbps}, {"samples", samples}}},
+          {"flops_formula", kFlopsFormula},
+          {"options",
+           {{"steps", o.steps},
+            {"windows", o.seconds > 0 ? nlohmann::json(nullptr) : nlohmann::json(o.windows)},
+            {"seconds", o.seconds},
+            {"jmi_tags", o.jmi_tags},
+            {"repeats", o.repeats},
+            {"budget_seconds", o.budget_seconds},
+            {"profile_steps", o.profile_steps},
+            {"seed", o.seed}}},
+          {"records", records}};
 }
 
 void print_report(const BenchReport& rep, std::FILE* out) {
@@ -127,16 +126,17 @@ void print_report(const BenchReport& rep, std::FILE* out) {
   std::fprintf(out, "peak: %.1f GFLOP/s fp32 FMA, %.1f GB/s copy (highest of %zu probes)\n\n",
                rep.peak.gflops, rep.peak.gbps, rep.peak_samples.size());
   std::fprintf(out, "%7s %6s %5s %4s %3s %9s %19s %9s %9s %8s %8s %6s %8s %10s\n", "windows",
-               "frames", "steps", "tags", "n", "FPS", "[min - max]", "s/run", "ms/step",
-               "win·st/s", "GFLOP/s", "%peak", "peak MiB", "JMI ratio");
+               "frames", "steps", "tags", "n", "FPS", "[min - max]", "s/run", "ms/step", "win·st/s",
+               "GFLOP/s", "%peak", "peak MiB", "JMI ratio");
   for (const auto& r : rep.records) {
     char ratio[32] = "";
     if (r.jmi_overhead) std::snprintf(ratio, sizeof ratio, "%.3f", r.jmi_overhead->median);
-    std::fprintf(out, "%7d %6d %5d %4d %3d %9.1f [%8.1f - %8.1f] %9.3f %9.2f %8.1f %8.1f %5.1f%% %8.1f %10s\n",
-                 r.windows, r.frames, r.steps, r.jmi_tags, r.repeats, r.fps.median, r.fps.min,
-                 r.fps.max, r.seconds.median, 1e3 * r.sample_seconds.median / r.steps,
-                 r.window_steps_per_second, r.gflops, 100 * r.fraction_of_peak,
-                 r.peak_device_bytes / 1048576.0, ratio);
+    std::fprintf(
+        out,
+        "%7d %6d %5d %4d %3d %9.1f [%8.1f - %8.1f] %9.3f %9.2f %8.1f %8.1f %5.1f%% %8.1f %10s\n",
+        r.windows, r.frames, r.steps, r.jmi_tags, r.repeats, r.fps.median, r.fps.min, r.fps.max,
+        r.seconds.median, 1e3 * r.sample_seconds.median / r.steps, r.window_steps_per_second,
+        r.gflops, 100 * r.fraction_of_peak, r.peak_device_bytes / 1048576.0, ratio);
   }
   for (const auto& r : rep.records) {
     const auto& p = r.profile;

@@ -59,7 +59,8 @@ pipeline::Request synthetic_request(const model_io::Model& model, const Syntheti
     throw InputError("--windows must be ≥ 1, got " + std::to_string(spec.windows));
   if (spec.tags < 0) throw InputError("--jmi-tags must be ≥ 0, got " + std::to_string(spec.tags));
   const int L = frames_of(cfg, spec);
-  if (L < 1) throw InputError("--seconds " + std::to_string(spec.seconds) + " is less than a frame");
+  if (L < 1)
+    throw InputError("--seconds " + std::to_string(spec.seconds) + " is less than a frame");
 
   std::mt19937_64 gen(spec.seed);
   pipeline::Utterance u;
@@ -71,8 +72,10 @@ pipeline::Request synthetic_request(const model_io::Model& model, const Syntheti
   std::uniform_int_distribution<int> word(std::min(2, cfg.vocab_size - 1), cfg.vocab_size - 1);
   u.tokens.resize(L);
   for (int f = 0; f < L; ++f) {
-    if (f % kFramesPerWord == 0) u.tokens[f] = word(gen);
-    else u.tokens[f] = u.tokens[f - 1];
+    if (f % kFramesPerWord == 0)
+      u.tokens[f] = word(gen);
+    else
+      u.tokens[f] = u.tokens[f - 1];
   }
 
   pipeline::Request r;

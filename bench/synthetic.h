@@ -10,9 +10,9 @@
 namespace sigcl::bench {
 
 struct SyntheticSpec {
-  int windows = 1;       // B Double-Take windows exactly (used when seconds == 0)
-  double seconds = 0;    // else this much speech: round(seconds · fps) frames
-  int tags = 0;          // gesture tags spread evenly over the utterance
+  int windows = 1;     // B Double-Take windows exactly (used when seconds == 0)
+  double seconds = 0;  // else this much speech: round(seconds · fps) frames
+  int tags = 0;        // gesture tags spread evenly over the utterance
   std::uint64_t seed = 0;
 };
 

@@ -40,7 +40,8 @@ SIGCL_FUZZ_TARGET(bank_json) {
   using namespace sigcl;
   const std::string& dir = bank_dir();
   const io::GestureBank bank = io::GestureBank::parse(std::string(bytes), dir);
-  fuzz::expect(bank.gestures().size() <= io::kMaxBankGestures, "bank_json", "more gestures than the limit");
+  fuzz::expect(bank.gestures().size() <= io::kMaxBankGestures, "bank_json",
+               "more gestures than the limit");
   for (const auto& g : bank.gestures()) {
     fuzz::expect(inside(dir, g.path), "bank_json", "a gesture file outside the bank folder");
     // Every entry is found by its own id (ids are unique).

@@ -12,7 +12,8 @@ SIGCL_FUZZ_TARGET(model) {
   std::size_t n = 0;
   if (bytes.size() >= 4) {
     const auto* u = reinterpret_cast<const unsigned char*>(bytes.data());
-    n = std::size_t(u[0]) | std::size_t(u[1]) << 8 | std::size_t(u[2]) << 16 | std::size_t(u[3]) << 24;
+    n = std::size_t(u[0]) | std::size_t(u[1]) << 8 | std::size_t(u[2]) << 16 |
+        std::size_t(u[3]) << 24;
     bytes.remove_prefix(4);
   }
   n = std::min(n, bytes.size());
@@ -22,15 +23,18 @@ SIGCL_FUZZ_TARGET(model) {
   fuzz::write_file(dir + "/weights.bin", bytes.substr(n));
   const model_io::Model m = model_io::load_model(dir + "/model.onnx");
   const auto& c = m.config;
-  fuzz::expect(c.d_model == c.d_motion + c.d_audio + c.d_text && c.window >= 2 * c.overlap, "model", "config");
+  fuzz::expect(c.d_model == c.d_motion + c.d_audio + c.d_text && c.window >= 2 * c.overlap, "model",
+               "config");
   fuzz::expect(m.vocab.size() == std::size_t(c.vocab_size), "model", "vocabulary size");
   fuzz::expect(m.audio_convs.size() == c.audio_convs.size(), "model", "conv stack");
   fuzz::expect(m.file_bytes <= bytes.size(), "model", "file_bytes larger than the files");
   std::uint64_t total = 0;
-  for (const char* name : {"motion_in.weight", "text_emb.weight", "pe", "motion_std", "motion_out.bias"}) {
+  for (const char* name :
+       {"motion_in.weight", "text_emb.weight", "pe", "motion_std", "motion_out.bias"}) {
     const auto& t = m.tensor(name);
     total += t.bytes();
-    fuzz::expect(t.data() != nullptr && t.numel() <= model_io::kMaxTensorElements, "model", "tensor storage");
+    fuzz::expect(t.data() != nullptr && t.numel() <= model_io::kMaxTensorElements, "model",
+                 "tensor storage");
   }
   fuzz::expect(total <= model_io::kMaxTotalTensorBytes, "model", "tensors over the total limit");
   fuzz::expect(m.vocab.size() >= 2 && m.vocab[0] == "<pad>" && m.vocab[1] == "<unk>", "model",

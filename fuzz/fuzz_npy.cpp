@@ -19,8 +19,10 @@ void try_convert(F f) {
 SIGCL_FUZZ_TARGET(npy) {
   using namespace sigcl;
   const io::NpyArray a = io::parse_npy(bytes, "fuzz.npy");
-  fuzz::expect(a.size() <= io::kMaxNpyElements && a.shape.size() <= io::kMaxNpyDims, "npy", "limits");
-  fuzz::expect(a.bytes.size() == a.size() * a.item_size, "npy", "data size disagrees with the shape");
+  fuzz::expect(a.size() <= io::kMaxNpyElements && a.shape.size() <= io::kMaxNpyDims, "npy",
+               "limits");
+  fuzz::expect(a.bytes.size() == a.size() * a.item_size, "npy",
+               "data size disagrees with the shape");
   try_convert([&] { fuzz::expect(a.as_float32().size() == a.size(), "npy", "as_float32 size"); });
   try_convert([&] { fuzz::expect(a.as_float64().size() == a.size(), "npy", "as_float64 size"); });
   try_convert([&] { fuzz::expect(a.as_int64().size() == a.size(), "npy", "as_int64 size"); });
@@ -29,6 +31,7 @@ SIGCL_FUZZ_TARGET(npy) {
   try_convert([&] { a.as_scalar(); });
   // What we write, we read back identically.
   const io::NpyArray b = io::parse_npy(io::serialize_npy(a), "round trip");
-  fuzz::expect(b.dtype == a.dtype && b.item_size == a.item_size && b.shape == a.shape && b.bytes == a.bytes, "npy",
-               "serialize_npy → parse_npy changed the array");
+  fuzz::expect(
+      b.dtype == a.dtype && b.item_size == a.item_size && b.shape == a.shape && b.bytes == a.bytes,
+      "npy", "serialize_npy → parse_npy changed the array");
 }

@@ -13,7 +13,8 @@ SIGCL_FUZZ_TARGET(npz) {
   for (const auto& name : r.names()) {
     try {
       io::NpyArray a = r.get(name);
-      fuzz::expect(a.bytes.size() <= io::kMaxNpzMemberBytes, "npz", "member above kMaxNpzMemberBytes");
+      fuzz::expect(a.bytes.size() <= io::kMaxNpzMemberBytes, "npz",
+                   "member above kMaxNpzMemberBytes");
       w.add(name, std::move(a));
     } catch (const InputError&) {
       all_read = false;
@@ -22,7 +23,8 @@ SIGCL_FUZZ_TARGET(npz) {
   if (!all_read || r.names().empty()) return;
   for (bool compress : {false, true}) {
     const io::NpzReader back = io::NpzReader::from_bytes(w.to_bytes(compress), "round trip");
-    fuzz::expect(back.names().size() == r.names().size(), "npz", "round trip changed the member count");
+    fuzz::expect(back.names().size() == r.names().size(), "npz",
+                 "round trip changed the member count");
     for (const auto& name : r.names()) {
       const io::NpyArray a = r.get(name), b = back.get(name);
       fuzz::expect(a.dtype == b.dtype && a.shape == b.shape && a.bytes == b.bytes, "npz",

@@ -35,7 +35,8 @@ void run_one(Body body, std::string_view bytes, const char* target) {
   } catch (const InputError& e) {
     // The refusal every parser owes bad input: one line of reasonable length.
     const std::string_view what = e.what();
-    if (what.find_first_of("\r\n") != std::string_view::npos) die(target, "a multi-line InputError", e.what());
+    if (what.find_first_of("\r\n") != std::string_view::npos)
+      die(target, "a multi-line InputError", e.what());
     if (what.size() > 4096) die(target, "an InputError longer than 4096 bytes", e.what());
   } catch (const std::exception& e) {
     die(target, typeid(e).name(), e.what());

@@ -38,18 +38,18 @@ void expect(bool ok, const char* target, const char* what);
 #define SIGCL_FUZZ_CONCAT(a, b) SIGCL_FUZZ_CONCAT2(a, b)
 
 #ifdef SIGCL_LIBFUZZER
-#define SIGCL_FUZZ_TARGET(name)                                                       \
-  static void sigcl_fuzz_body_##name(std::string_view bytes);                         \
-  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
-    ::sigcl::fuzz::run_one(sigcl_fuzz_body_##name,                                    \
+#define SIGCL_FUZZ_TARGET(name)                                                                 \
+  static void sigcl_fuzz_body_##name(std::string_view bytes);                                   \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {           \
+    ::sigcl::fuzz::run_one(sigcl_fuzz_body_##name,                                              \
                            std::string_view(reinterpret_cast<const char*>(data), size), #name); \
-    return 0;                                                                         \
-  }                                                                                   \
+    return 0;                                                                                   \
+  }                                                                                             \
   static void sigcl_fuzz_body_##name(std::string_view bytes)
 #else
-#define SIGCL_FUZZ_TARGET(name)                                                                \
-  static void sigcl_fuzz_body_##name(std::string_view bytes);                                  \
-  [[maybe_unused]] static const bool sigcl_fuzz_registered_##name =                            \
-      ::sigcl::fuzz::register_target(#name, sigcl_fuzz_body_##name);                           \
+#define SIGCL_FUZZ_TARGET(name)                                      \
+  static void sigcl_fuzz_body_##name(std::string_view bytes);        \
+  [[maybe_unused]] static const bool sigcl_fuzz_registered_##name =  \
+      ::sigcl::fuzz::register_target(#name, sigcl_fuzz_body_##name); \
   static void sigcl_fuzz_body_##name(std::string_view bytes)
 #endif

@@ -25,16 +25,18 @@ struct Reader {
 
   const std::string& text(const std::string& key) const {
     auto it = meta.find(kPrefix + key);
-    if (it == meta.end()) refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is missing");
+    if (it == meta.end())
+      refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is missing");
     return it->second;
   }
 
   // `value` is cut and its control characters escaped: a hostile file's metadata is shown, not
   // pasted, so the message stays one short line.
-  [[noreturn]] void bad(const std::string& key, const std::string& value, const std::string& expected) const {
+  [[noreturn]] void bad(const std::string& key, const std::string& value,
+                        const std::string& expected) const {
     const std::string shown = quoted(value, 60);
-    refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is '" + shown.substr(1, shown.size() - 2) +
-                     "', expected " + expected);
+    refuse(path, "metadata key '" + std::string(kPrefix) + key + "' is '" +
+                     shown.substr(1, shown.size() - 2) + "', expected " + expected);
   }
 
   // A JSON value of the metadata, with the nesting and size limits of every JSON sigcl reads.
@@ -72,7 +74,8 @@ std::vector<AudioConvSpec> parse_convs(const Reader& r) {
   for (const auto& c : j) {
     if (!c.is_array() || c.size() != 4) r.bad("audio_convs", s, expected);
     for (const auto& v : c)
-      if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > kMaxHyperParameter)
+      if (!v.is_number_integer() || v.get<long long>() < 0 ||
+          v.get<long long>() > kMaxHyperParameter)
         r.bad("audio_convs", s, expected);
     convs.push_back({c[0].get<int>(), c[1].get<int>(), c[2].get<int>(), c[3].get<int>()});
     if (convs.back().kernel < 1 || convs.back().stride < 1 || convs.back().out_channels < 1)
@@ -85,7 +88,8 @@ float parse_positive_float(const Reader& r, const std::string& key) {
   const std::string& s = r.text(key);
   char* end = nullptr;
   const float v = std::strtof(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v) || v <= 0.f) r.bad(key, s, "a positive number");
+  if (s.empty() || *end != '\0' || !std::isfinite(v) || v <= 0.f)
+    r.bad(key, s, "a positive number");
   return v;
 }
 
@@ -95,23 +99,27 @@ Config parse_config(const Metadata& meta, const std::string& path) {
   const Reader r{meta, path};
   Config c;
   c.format_version = r.integer("format_version");
-  r.require_equal("format_version", c.format_version, kFormatVersion, "the version this sigcl reads");
+  r.require_equal("format_version", c.format_version, kFormatVersion,
+                  "the version this sigcl reads");
   c.d_motion = r.integer("d_motion");
   c.d_audio = r.integer("d_audio");
   c.d_text = r.integer("d_text");
   c.d_model = r.integer("d_model");
-  r.require_equal("d_model", c.d_model, c.d_motion + c.d_audio + c.d_text, "d_motion + d_audio + d_text");
+  r.require_equal("d_model", c.d_model, c.d_motion + c.d_audio + c.d_text,
+                  "d_motion + d_audio + d_text");
   c.n_layers = r.integer("n_layers", 1, kMaxLayers);
   c.n_heads = r.integer("n_heads");
   if (c.d_model % c.n_heads != 0)
-    r.bad("n_heads", std::to_string(c.n_heads), "a divisor of d_model = " + std::to_string(c.d_model));
+    r.bad("n_heads", std::to_string(c.n_heads),
+          "a divisor of d_model = " + std::to_string(c.d_model));
   c.d_ff = r.integer("d_ff");
   c.d_global = r.integer("d_global");
   c.vocab_size = r.integer("vocab_size", 2);
   c.window = r.integer("window");
   c.overlap = r.integer("overlap");
   if (c.window < 2 * c.overlap)
-    r.bad("overlap", std::to_string(c.overlap), "at most window / 2 = " + std::to_string(c.window / 2));
+    r.bad("overlap", std::to_string(c.overlap),
+          "at most window / 2 = " + std::to_string(c.window / 2));
   c.fps = r.integer("fps");
   r.require_equal("fps", c.fps, motion::kFps, "the engine's motion frame rate");
   c.audio_sample_rate = r.integer("audio_sample_rate", 1, 1 << 24);
@@ -139,7 +147,8 @@ Config parse_config(const Metadata& meta, const std::string& path) {
   return c;
 }
 
-std::vector<std::string> parse_vocab(const Metadata& meta, const Config& config, const std::string& path) {
+std::vector<std::string> parse_vocab(const Metadata& meta, const Config& config,
+                                     const std::string& path) {
   const Reader r{meta, path};
   const std::string& s = r.text("vocab");
   const auto j = r.json("vocab");
@@ -153,7 +162,8 @@ std::vector<std::string> parse_vocab(const Metadata& meta, const Config& config,
     if (!w.is_string()) r.bad("vocab", w.dump(), expected);
     vocab.push_back(w.get<std::string>());
   }
-  if (vocab[0] != "<pad>" || vocab[1] != "<unk>") r.bad("vocab", vocab[0] + ", " + vocab[1] + ", ...", expected);
+  if (vocab[0] != "<pad>" || vocab[1] != "<unk>")
+    r.bad("vocab", vocab[0] + ", " + vocab[1] + ", ...", expected);
   std::unordered_set<std::string> seen;
   for (const auto& w : vocab)
     if (!seen.insert(w).second) r.bad("vocab", "... \"" + w + "\" twice ...", expected);

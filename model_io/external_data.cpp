@@ -25,9 +25,11 @@ ExternalRef resolve_external(const std::string& model_path, const std::string& t
   const std::string what = "tensor '" + tensor + "': external data '" + location + "'";
   const fs::path loc(location);
   if (location.empty()) refuse(model_path, what + " has an empty location");
-  if (loc.is_absolute()) refuse(model_path, what + " is an absolute path, expected one relative to the model's folder");
+  if (loc.is_absolute())
+    refuse(model_path, what + " is an absolute path, expected one relative to the model's folder");
   for (const auto& part : loc)
-    if (part == "..") refuse(model_path, what + " uses '..', expected a path inside the model's folder");
+    if (part == "..")
+      refuse(model_path, what + " uses '..', expected a path inside the model's folder");
 
   std::error_code ec;
   const fs::path folder = fs::canonical(fs::absolute(model_path).parent_path(), ec);

@@ -18,19 +18,23 @@ std::string elem_name(int elem) {
   return desc ? desc->name() : std::to_string(elem);
 }
 
-void check_port(const google::protobuf::RepeatedPtrField<onnx::ValueInfoProto>& values, const Port& want,
-                const char* kind, const std::string& path) {
-  auto it = std::find_if(values.begin(), values.end(), [&](const auto& v) { return v.name() == want.name; });
-  if (it == values.end()) refuse(path, std::string("graph ") + kind + " '" + want.name + "' is missing");
+void check_port(const google::protobuf::RepeatedPtrField<onnx::ValueInfoProto>& values,
+                const Port& want, const char* kind, const std::string& path) {
+  auto it = std::find_if(values.begin(), values.end(),
+                         [&](const auto& v) { return v.name() == want.name; });
+  if (it == values.end())
+    refuse(path, std::string("graph ") + kind + " '" + want.name + "' is missing");
   const std::string what = std::string("graph ") + kind + " '" + want.name + "'";
   if (!it->type().has_tensor_type()) refuse(path, what + " is not a tensor");
   const auto& tt = it->type().tensor_type();
   if (tt.elem_type() != want.elem_type)
-    refuse(path, what + " has elem type " + elem_name(tt.elem_type()) + ", expected " + elem_name(want.elem_type));
+    refuse(path, what + " has elem type " + elem_name(tt.elem_type()) + ", expected " +
+                     elem_name(want.elem_type));
   if (!tt.has_shape()) return;
   const int rank = tt.shape().dim_size();
   if (rank != static_cast<int>(want.static_dims.size()))
-    refuse(path, what + " has rank " + std::to_string(rank) + ", expected " + std::to_string(want.static_dims.size()));
+    refuse(path, what + " has rank " + std::to_string(rank) + ", expected " +
+                     std::to_string(want.static_dims.size()));
   for (int i = 0; i < rank; ++i) {
     const auto& d = tt.shape().dim(i);
     if (want.static_dims[i] >= 0 && d.has_dim_value() && d.dim_value() != want.static_dims[i])
@@ -39,21 +43,23 @@ void check_port(const google::protobuf::RepeatedPtrField<onnx::ValueInfoProto>& 
   }
 }
 
-int int_attr(const onnx::NodeProto& n, const std::string& name, int fallback, const std::string& path,
-             const std::string& node) {
+int int_attr(const onnx::NodeProto& n, const std::string& name, int fallback,
+             const std::string& path, const std::string& node) {
   for (const auto& a : n.attribute())
     if (a.name() == name) {
-      if (a.type() != onnx::AttributeProto::INT) refuse(path, node + ": attribute " + name + " is not an int");
+      if (a.type() != onnx::AttributeProto::INT)
+        refuse(path, node + ": attribute " + name + " is not an int");
       return static_cast<int>(a.i());
     }
   return fallback;
 }
 
-std::vector<long> ints_attr(const onnx::NodeProto& n, const std::string& name, const std::string& path,
-                            const std::string& node) {
+std::vector<long> ints_attr(const onnx::NodeProto& n, const std::string& name,
+                            const std::string& path, const std::string& node) {
   for (const auto& a : n.attribute())
     if (a.name() == name) {
-      if (a.type() != onnx::AttributeProto::INTS) refuse(path, node + ": attribute " + name + " is not a list of ints");
+      if (a.type() != onnx::AttributeProto::INTS)
+        refuse(path, node + ": attribute " + name + " is not a list of ints");
       return {a.ints().begin(), a.ints().end()};
     }
   return {};
@@ -61,10 +67,14 @@ std::vector<long> ints_attr(const onnx::NodeProto& n, const std::string& name, c
 
 ConvNode parse_conv(const onnx::NodeProto& n, std::size_t index, const std::string& path) {
   const std::string node = "audio Conv #" + std::to_string(index) + " ('" + n.name() + "')";
-  if (n.input_size() != 3) refuse(path, node + " has " + std::to_string(n.input_size()) + " inputs, expected x, weight, bias");
-  if (n.output_size() != 1) refuse(path, node + " has " + std::to_string(n.output_size()) + " outputs, expected 1");
+  if (n.input_size() != 3)
+    refuse(path,
+           node + " has " + std::to_string(n.input_size()) + " inputs, expected x, weight, bias");
+  if (n.output_size() != 1)
+    refuse(path, node + " has " + std::to_string(n.output_size()) + " outputs, expected 1");
   for (const auto& a : n.attribute())
-    if (a.name() == "auto_pad" && a.s() != "NOTSET") refuse(path, node + " uses auto_pad " + a.s() + ", expected explicit pads");
+    if (a.name() == "auto_pad" && a.s() != "NOTSET")
+      refuse(path, node + " uses auto_pad " + a.s() + ", expected explicit pads");
   const auto kernel = ints_attr(n, "kernel_shape", path, node);
   const auto strides = ints_attr(n, "strides", path, node);
   const auto pads = ints_attr(n, "pads", path, node);
@@ -73,9 +83,12 @@ ConvNode parse_conv(const onnx::NodeProto& n, std::size_t index, const std::stri
   if (strides.size() > 1 || dilations.size() > 1 || (pads.size() != 0 && pads.size() != 2))
     refuse(path, node + " is not a 1-D convolution");
   if (pads.size() == 2 && pads[0] != pads[1])
-    refuse(path, node + " has asymmetric pads [" + std::to_string(pads[0]) + ", " + std::to_string(pads[1]) + "]");
-  if (!dilations.empty() && dilations[0] != 1) refuse(path, node + " has dilation " + std::to_string(dilations[0]) + ", expected 1");
-  if (int_attr(n, "group", 1, path, node) != 1) refuse(path, node + " is grouped, expected group = 1");
+    refuse(path, node + " has asymmetric pads [" + std::to_string(pads[0]) + ", " +
+                     std::to_string(pads[1]) + "]");
+  if (!dilations.empty() && dilations[0] != 1)
+    refuse(path, node + " has dilation " + std::to_string(dilations[0]) + ", expected 1");
+  if (int_attr(n, "group", 1, path, node) != 1)
+    refuse(path, node + " is grouped, expected group = 1");
   ConvNode c;
   c.spec.kernel = static_cast<int>(kernel[0]);
   c.spec.stride = strides.empty() ? 1 : static_cast<int>(strides[0]);
@@ -90,11 +103,12 @@ bool feeds_silu(const onnx::GraphProto& g, const std::string& out, const std::st
   for (const auto& s : g.node()) {
     if (s.op_type() != "Sigmoid" || s.input_size() != 1 || s.input(0) != out) continue;
     if (s.output_size() != 1)
-      refuse(path, "Sigmoid node ('" + s.name() + "') after '" + out + "' has " + std::to_string(s.output_size()) +
-                       " outputs, expected 1");
+      refuse(path, "Sigmoid node ('" + s.name() + "') after '" + out + "' has " +
+                       std::to_string(s.output_size()) + " outputs, expected 1");
     for (const auto& m : g.node())
       if (m.op_type() == "Mul" && m.input_size() == 2 &&
-          ((m.input(0) == out && m.input(1) == s.output(0)) || (m.input(1) == out && m.input(0) == s.output(0))))
+          ((m.input(0) == out && m.input(1) == s.output(0)) ||
+           (m.input(1) == out && m.input(0) == s.output(0))))
         return true;
   }
   return false;
@@ -116,7 +130,8 @@ void check_signature(const onnx::GraphProto& g, const Config& c, const std::stri
 InitializerIndex index_initializers(const onnx::GraphProto& g, const std::string& path) {
   InitializerIndex index;
   for (const auto& t : g.initializer())
-    if (!index.emplace(t.name(), &t).second) refuse(path, "tensor '" + t.name() + "' is stored twice");
+    if (!index.emplace(t.name(), &t).second)
+      refuse(path, "tensor '" + t.name() + "' is stored twice");
   // Nodes are topologically sorted, so one pass resolves chains; a second pass covers files
   // whose producer did not sort them.
   for (int pass = 0; pass < 2; ++pass)

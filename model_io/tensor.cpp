@@ -29,7 +29,8 @@ void Tensor::AlignedFree::operator()(std::byte* p) const {
   ::operator delete[](p, std::align_val_t{kTensorAlignment});
 }
 
-Tensor::Tensor(std::string name_, DType dtype_, std::vector<std::int64_t> shape_, std::int64_t numel)
+Tensor::Tensor(std::string name_, DType dtype_, std::vector<std::int64_t> shape_,
+               std::int64_t numel)
     : name(std::move(name_)), dtype(dtype_), shape(std::move(shape_)), numel_(numel) {
   // At least one alignment unit, so an empty tensor still has a valid, aligned pointer.
   const std::size_t n = bytes() > 0 ? bytes() : kTensorAlignment;

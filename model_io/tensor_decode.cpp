@@ -32,8 +32,9 @@ std::uint64_t parse_u64(const std::string& s, const std::string& path, const std
 }
 
 template <typename Field>
-void check_typed_count(const Field& values, std::int64_t numel, const std::vector<std::int64_t>& dims,
-                       const onnx::TensorProto& t, const std::string& path) {
+void check_typed_count(const Field& values, std::int64_t numel,
+                       const std::vector<std::int64_t>& dims, const onnx::TensorProto& t,
+                       const std::string& path) {
   if (static_cast<std::int64_t>(values.size()) != numel)
     refuse(path, label(t) + " has " + std::to_string(values.size()) + " values, expected " +
                      std::to_string(numel) + " for shape " + shape_string(dims));
@@ -41,7 +42,8 @@ void check_typed_count(const Field& values, std::int64_t numel, const std::vecto
 
 template <typename Field>
 void copy_typed(const Field& values, Tensor& out) {
-  if (out.bytes() != 0) std::memcpy(out.mutable_data(), values.data(), out.bytes());  // data() may be null
+  if (out.bytes() != 0)
+    std::memcpy(out.mutable_data(), values.data(), out.bytes());  // data() may be null
 }
 
 // Where an external tensor's bytes are, checked against the data file before anything is
@@ -52,10 +54,13 @@ ExternalRef external_ref(const onnx::TensorProto& t, std::uint64_t bytes, const 
   std::int64_t length = -1;
   for (const auto& kv : t.external_data()) {
     const std::string what = label(t) + ": external data " + kv.key();
-    if (kv.key() == "location") location = kv.value();
-    else if (kv.key() == "offset") offset = parse_u64(kv.value(), path, what);
+    if (kv.key() == "location")
+      location = kv.value();
+    else if (kv.key() == "offset")
+      offset = parse_u64(kv.value(), path, what);
     else if (kv.key() == "length")
-      length = static_cast<std::int64_t>(std::min<std::uint64_t>(parse_u64(kv.value(), path, what), INT64_MAX));
+      length = static_cast<std::int64_t>(
+          std::min<std::uint64_t>(parse_u64(kv.value(), path, what), INT64_MAX));
   }
   return resolve_external(path, t.name(), location, offset, length, bytes);
 }
@@ -85,7 +90,8 @@ std::int64_t checked_numel(const std::vector<std::int64_t>& dims, const std::str
                            const std::string& tensor) {
   std::int64_t n = 1;
   for (const std::int64_t d : dims) {
-    if (d < 0) refuse(path, "tensor '" + tensor + "' has a negative dimension in " + shape_string(dims));
+    if (d < 0)
+      refuse(path, "tensor '" + tensor + "' has a negative dimension in " + shape_string(dims));
     if (d != 0 && n > kMaxTensorElements / d)
       refuse(path, "tensor '" + tensor + "' of shape " + shape_string(dims) + " exceeds " +
                        std::to_string(kMaxTensorElements) + " elements");
@@ -109,8 +115,9 @@ Decoded decode_tensor(const onnx::TensorProto& t, const std::string& path) {
     ref = external_ref(t, bytes, path);
   } else if (t.has_raw_data()) {
     if (t.raw_data().size() != bytes)
-      refuse(path, label(t) + " has " + std::to_string(t.raw_data().size()) + " bytes of raw_data, expected " +
-                       std::to_string(bytes) + " for " + dtype_name(dtype) + " " + shape_string(dims));
+      refuse(path, label(t) + " has " + std::to_string(t.raw_data().size()) +
+                       " bytes of raw_data, expected " + std::to_string(bytes) + " for " +
+                       dtype_name(dtype) + " " + shape_string(dims));
   } else if (dtype == DType::f32) {
     check_typed_count(t.float_data(), numel, dims, t, path);
   } else if (dtype == DType::i32) {

@@ -15,7 +15,8 @@ namespace sigcl::model_io {
 // The ONNX dtype as ours; InputError naming the tensor when it is none of float/int32/int64.
 DType tensor_dtype(const onnx::TensorProto& t, const std::string& path);
 std::vector<std::int64_t> tensor_dims(const onnx::TensorProto& t, const std::string& path);
-// Product of the dims, refused past kMaxTensorElements (checked before any multiplication overflows).
+// Product of the dims, refused past kMaxTensorElements (checked before any multiplication
+// overflows).
 std::int64_t checked_numel(const std::vector<std::int64_t>& dims, const std::string& path,
                            const std::string& tensor);
 

@@ -3,7 +3,8 @@
 namespace sigcl::model_io {
 namespace {
 
-void linear(std::vector<TensorSpec>& out, const std::string& name, std::int64_t in, std::int64_t n) {
+void linear(std::vector<TensorSpec>& out, const std::string& name, std::int64_t in,
+            std::int64_t n) {
   out.push_back({name + ".weight", {n, in}});
   out.push_back({name + ".bias", {n}});
 }

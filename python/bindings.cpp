@@ -84,7 +84,8 @@ sigcl::UtteranceInput utterance_from(const py::dict& d) {
     u.channels = s.ndim() == 2 ? static_cast<int>(s.shape(1)) : 1;
     if (s.ndim() > 2) throw py::value_error("audio: expected a [n] or [n, channels] array");
     u.sample_rate = d.contains("sample_rate") && !d["sample_rate"].is_none()
-                        ? py::cast<int>(d["sample_rate"]) : 0;
+                        ? py::cast<int>(d["sample_rate"])
+                        : 0;
   }
   if (d.contains("word_list")) {
     std::vector<sigcl::WordTiming> words;
@@ -152,47 +153,49 @@ PYBIND11_MODULE(_sigcl, m) {
            py::arg("device") = std::string(), py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("device_name", &sigcl::Pipeline::device_name)
       .def_property_readonly("untrained", &sigcl::Pipeline::untrained)
-      .def("generate",
-           [](const sigcl::Pipeline& p, const py::list& utterances, const py::dict& settings,
-              const py::object& progress) {
-             std::vector<sigcl::UtteranceInput> inputs;
-             for (const auto& u : utterances)
-               inputs.push_back(utterance_from(py::cast<py::dict>(u)));
-             sigcl::Settings s;
-             s.bank = settings.contains("bank") && !settings["bank"].is_none()
-                          ? py::str(settings["bank"]).cast<std::string>() : std::string();
-             if (settings.contains("bank_json"))
-               s.bank_json = py::cast<std::string>(settings["bank_json"]);
-             for_each_setting(s, [&settings](const char* key, auto& value) {
-               value = py::cast<std::decay_t<decltype(value)>>(settings[key]);
-             });
-             std::function<void(int, int)> report;
-             // A Python exception from `progress` ends the run and is raised as it was.
-             std::optional<py::error_already_set> raised;
-             // sigcl::Pipeline calls it from this thread, so re-taking the GIL cannot deadlock.
-             if (!progress.is_none())
-               report = [&progress, &raised](int done, int total) {
-                 py::gil_scoped_acquire gil;
-                 try {
-                   progress(done, total);
-                 } catch (py::error_already_set& e) {
-                   raised.emplace(std::move(e));
-                   throw std::runtime_error("the progress callback raised an exception");
-                 }
-               };
-             std::vector<sigcl::Motion> motions;
-             try {
-               py::gil_scoped_release release;
-               motions = p.generate(inputs, s, report);
-             } catch (const sigcl::Error&) {
-               if (raised) throw *raised;
-               throw;
-             }
-             py::list out;
-             for (const auto& mo : motions) out.append(motion_dict(mo));
-             return out;
-           },
-           py::arg("utterances"), py::arg("settings"), py::arg("progress") = py::none());
+      .def(
+          "generate",
+          [](const sigcl::Pipeline& p, const py::list& utterances, const py::dict& settings,
+             const py::object& progress) {
+            std::vector<sigcl::UtteranceInput> inputs;
+            for (const auto& u : utterances)
+              inputs.push_back(utterance_from(py::cast<py::dict>(u)));
+            sigcl::Settings s;
+            s.bank = settings.contains("bank") && !settings["bank"].is_none()
+                         ? py::str(settings["bank"]).cast<std::string>()
+                         : std::string();
+            if (settings.contains("bank_json"))
+              s.bank_json = py::cast<std::string>(settings["bank_json"]);
+            for_each_setting(s, [&settings](const char* key, auto& value) {
+              value = py::cast<std::decay_t<decltype(value)>>(settings[key]);
+            });
+            std::function<void(int, int)> report;
+            // A Python exception from `progress` ends the run and is raised as it was.
+            std::optional<py::error_already_set> raised;
+            // sigcl::Pipeline calls it from this thread, so re-taking the GIL cannot deadlock.
+            if (!progress.is_none())
+              report = [&progress, &raised](int done, int total) {
+                py::gil_scoped_acquire gil;
+                try {
+                  progress(done, total);
+                } catch (py::error_already_set& e) {
+                  raised.emplace(std::move(e));
+                  throw std::runtime_error("the progress callback raised an exception");
+                }
+              };
+            std::vector<sigcl::Motion> motions;
+            try {
+              py::gil_scoped_release release;
+              motions = p.generate(inputs, s, report);
+            } catch (const sigcl::Error&) {
+              if (raised) throw *raised;
+              throw;
+            }
+            py::list out;
+            for (const auto& mo : motions) out.append(motion_dict(mo));
+            return out;
+          },
+          py::arg("utterances"), py::arg("settings"), py::arg("progress") = py::none());
 
   m.def("write_npz", [](const std::string& path, const py::dict& motion) {
     const sigcl::Motion mo = motion_from(motion);

@@ -35,23 +35,27 @@ TEST_CASE("bench FLOPs: 2·rows per weight element of every linear, 4·T²·D pe
   const auto& cfg = tiny().config;
   const int B = 3, N = 17;
   const double tokens = N + 1;
-  double linear = 2.0 * B * N * (weight_elements("motion_in.weight") + weight_elements("motion_out.weight"));
+  double linear =
+      2.0 * B * N * (weight_elements("motion_in.weight") + weight_elements("motion_out.weight"));
   for (int l = 0; l < cfg.n_layers; ++l) {
     const std::string p = "encoder.layers." + std::to_string(l) + ".";
     linear += 2.0 * B * tokens *
-              (weight_elements(p + "self_attn.in_proj_weight") + weight_elements(p + "self_attn.out_proj.weight") +
+              (weight_elements(p + "self_attn.in_proj_weight") +
+               weight_elements(p + "self_attn.out_proj.weight") +
                weight_elements(p + "linear1.weight") + weight_elements(p + "linear2.weight"));
   }
   const bench::StepFlops f = bench::step_flops(cfg, B, N);
   CHECK(f.linear == Approx(linear));
   // Q·Kᵀ and P·V: per head T × T × head_dim multiply-adds each.
   const double head_dim = double(cfg.d_model) / cfg.n_heads;
-  CHECK(f.attention == Approx(cfg.n_layers * B * cfg.n_heads * 2 * (2 * tokens * tokens * head_dim)));
+  CHECK(f.attention ==
+        Approx(cfg.n_layers * B * cfg.n_heads * 2 * (2 * tokens * tokens * head_dim)));
 
   const int K = 7;
-  const double setup = 2.0 * B * N * (weight_elements("film.0.weight") + weight_elements("film.2.weight")) +
-                       2.0 * B * weight_elements("global_proj.weight") +
-                       2.0 * K * (weight_elements("time_embed.0.weight") + weight_elements("time_embed.2.weight"));
+  const double setup =
+      2.0 * B * N * (weight_elements("film.0.weight") + weight_elements("film.2.weight")) +
+      2.0 * B * weight_elements("global_proj.weight") +
+      2.0 * K * (weight_elements("time_embed.0.weight") + weight_elements("time_embed.2.weight"));
   const bench::GenerationFlops g = bench::generation_flops(cfg, B, N, K);
   CHECK(g.linear == Approx(K * linear + setup));
   CHECK(g.attention == Approx(K * f.attention));
@@ -93,9 +97,11 @@ TEST_CASE("bench synthetic request: exactly B windows, or S seconds, tags spread
 
 TEST_CASE("sigcl bench on the tiny model: table, JSON with every field, JMI ratio") {
   const std::string json = test::temp_dir() + "/bench.json";
-  const auto r = test::run_cli("bench --quiet --model " + kTiny +
-                               " --steps 3,1 --windows 1,2 --jmi-tags 2 --repeats 2 --profile-steps 2"
-                               " --json " + json);
+  const auto r =
+      test::run_cli("bench --quiet --model " + kTiny +
+                    " --steps 3,1 --windows 1,2 --jmi-tags 2 --repeats 2 --profile-steps 2"
+                    " --json " +
+                    json);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   CHECK(r.output.find("FPS") != std::string::npos);
@@ -109,7 +115,8 @@ TEST_CASE("sigcl bench on the tiny model: table, JSON with every field, JMI rati
   CHECK(j.at("model").at("n_layers") == cfg.n_layers);
   CHECK(j.at("model").at("window") == cfg.window);
   CHECK(j.at("untrained") == tiny().untrained);
-  for (const char* k : {"load_seconds", "setup_seconds", "compile_seconds"}) CHECK(j.at(k).get<double>() >= 0);
+  for (const char* k : {"load_seconds", "setup_seconds", "compile_seconds"})
+    CHECK(j.at(k).get<double>() >= 0);
   CHECK(j.at("compile_seconds").get<double>() > 0);
   CHECK(j.at("peak").at("gflops").get<double>() > 0);
   CHECK(j.at("peak").at("gbps").get<double>() > 0);
@@ -134,7 +141,8 @@ TEST_CASE("sigcl bench on the tiny model: table, JSON with every field, JMI rati
     CHECK(rec.at("flops") == Approx(bench::generation_flops(cfg, B, cfg.window, K).total()));
     CHECK(rec.at("gflops").get<double>() > 0);
     CHECK(rec.at("fraction_of_peak").get<double>() > 0);
-    CHECK(rec.at("peak_device_bytes").get<double>() > rec.at("resident_device_bytes").get<double>());
+    CHECK(rec.at("peak_device_bytes").get<double>() >
+          rec.at("resident_device_bytes").get<double>());
     CHECK(rec.at("resident_device_bytes").get<double>() > 0);
     const auto& prof = rec.at("profile");
     CHECK(prof.at("steps") == std::min(K, 2));
@@ -171,14 +179,14 @@ TEST_CASE("sigcl bench on the tiny model: table, JSON with every field, JMI rati
 }
 
 TEST_CASE("sigcl bench refuses bad options with exit 2 and names the option") {
-  for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
-           {"--steps 0", "--steps"},
-           {"--steps 1001", "--steps"},
-           {"--windows 0", "--windows"},
-           {"--repeats 0", "--repeats"},
-           {"--jmi-tags -1", "--jmi-tags"},
-           {"--seconds -2", "--seconds"},
-           {"--seconds 3 --windows 2", "--seconds"}}) {
+  for (const auto& [args, option] :
+       std::vector<std::pair<std::string, std::string>>{{"--steps 0", "--steps"},
+                                                        {"--steps 1001", "--steps"},
+                                                        {"--windows 0", "--windows"},
+                                                        {"--repeats 0", "--repeats"},
+                                                        {"--jmi-tags -1", "--jmi-tags"},
+                                                        {"--seconds -2", "--seconds"},
+                                                        {"--seconds 3 --windows 2", "--seconds"}}) {
     const auto r = test::run_cli("bench --quiet --model " + kTiny + " " + args);
     INFO(args << ": " << r.output);
     CHECK(r.exit_code == 2);
@@ -187,7 +195,8 @@ TEST_CASE("sigcl bench refuses bad options with exit 2 and names the option") {
 }
 
 TEST_CASE("sigcl bench --serve: one JSON line per step count read, bad lines refused") {
-  const std::string cmd = std::string(SIGCL_CLI) + " bench --serve --model " + kTiny + " --windows 2";
+  const std::string cmd =
+      std::string(SIGCL_CLI) + " bench --serve --model " + kTiny + " --windows 2";
   const auto r = test::run_command("printf '3\\n\\n1\\n' | " + cmd);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);

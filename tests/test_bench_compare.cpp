@@ -20,8 +20,8 @@ TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one ru
   const std::string json = test::temp_dir() + "/compare.json";
   const auto r = test::run_command(root + "/bench/compare --model " + root +
                                    "/tests/data/tiny.onnx --windows 2 --steps 4 --fit-steps 1,4"
-                                   " --repeats 1 --sigcl " + SIGCL_CLI +
-                                   " --json " + json);
+                                   " --repeats 1 --sigcl " +
+                                   SIGCL_CLI + " --json " + json);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   CHECK(r.output.find("sigcl/onnxruntime") != std::string::npos);

@@ -15,12 +15,14 @@ TEST_CASE("sigcl, ONNX Runtime and PyTorch agree on the tiny model", "[model][or
   const std::string log = sigcl::test::temp_dir() + "/compare.log";
   const std::string cmd = "cd '" + root + "' && PYTHONDONTWRITEBYTECODE=1 '" + python +
                           "' tools/compare_ort.py --model tests/data/tiny.onnx --batch 3 "
-                          "--frames 23 --sigcl '" SIGCL_CLI "' > '" + log + "' 2>&1";
+                          "--frames 23 --sigcl '" SIGCL_CLI "' > '" +
+                          log + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   std::ifstream f(log);
   std::stringstream out;
   out << f.rdbuf();
   INFO(out.str());
   CHECK(rc == 0);
-  CHECK_THAT(out.str(), Catch::Contains("onnxruntime  vs torch") && Catch::Contains("sigcl        vs torch"));
+  CHECK_THAT(out.str(),
+             Catch::Contains("onnxruntime  vs torch") && Catch::Contains("sigcl        vs torch"));
 }

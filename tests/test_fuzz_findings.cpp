@@ -24,63 +24,86 @@ TEST_CASE("finding: a RIFF chunk size near 2^32 no longer loops forever", "[fuzz
   // fuzz/regressions/audio/riff_chunk_size_wraps_loop_forever: 8 + 0xFFFFFFF8 wrapped to 0 in
   // 32 bits, so the chunk walk never advanced.
   auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-  const std::string wav = "RIFF" + u32(100) + "WAVE" + "junk" + u32(0xFFFFFFF8u) + std::string(16, '\0');
+  const std::string wav =
+      "RIFF" + u32(100) + "WAVE" + "junk" + u32(0xFFFFFFF8u) + std::string(16, '\0');
   check_input_error([&] { io::decode_audio(wav, "loop.wav", 24000); }, {"loop.wav"});
 }
 
-TEST_CASE("finding: WAV metadata chunks never reach libsndfile, and oversized chunks are refused", "[fuzz_findings]") {
+TEST_CASE("finding: WAV metadata chunks never reach libsndfile, and oversized chunks are refused",
+          "[fuzz_findings]") {
   // fuzz/regressions/audio/wav_list_chunk_past_end_hangs_libsndfile: a 133-byte WAV whose LIST
   // chunk declares 4 GB kept sf_open busy for minutes (a libsndfile bug).
   const std::string dir = test::temp_dir();
-  const std::string plain = test::read_bytes(test::write_sound(dir + "/p.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000,
-                                                               1, std::vector<float>(1600, 0.25f)));
+  const std::string plain = test::read_bytes(test::write_sound(
+      dir + "/p.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000, 1, std::vector<float>(1600, 0.25f)));
   REQUIRE(plain.substr(12, 4) == "fmt ");
   auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
   const std::string info = "LIST" + u32(12) + "INFOISFT" + u32(0);
   const std::string tail = plain.substr(12);
   // A LIST chunk before the format and one after the samples: decoded as if absent.
-  const std::string with_list = "RIFF" + u32(4 + info.size() + tail.size() + info.size()) + "WAVE" + info + tail + info;
-  const auto a = io::decode_audio(plain, "p.wav", 16000), b = io::decode_audio(with_list, "l.wav", 16000);
+  const std::string with_list =
+      "RIFF" + u32(4 + info.size() + tail.size() + info.size()) + "WAVE" + info + tail + info;
+  const auto a = io::decode_audio(plain, "p.wav", 16000),
+             b = io::decode_audio(with_list, "l.wav", 16000);
   CHECK(a.samples == b.samples);
-  const std::string huge = "RIFF" + u32(100) + "WAVE" + "LIST" + u32(0xFF001066u) + std::string(40, '\xff');
+  const std::string huge =
+      "RIFF" + u32(100) + "WAVE" + "LIST" + u32(0xFF001066u) + std::string(40, '\xff');
   check_input_error([&] { io::decode_audio(huge, "hang.wav", 16000); },
                     {"hang.wav", "truncated WAV", "\"LIST\" chunk declares 4278194278 bytes"});
-  check_input_error([&] { io::decode_audio("RIFF" + u32(4) + "WAVE", "bare.wav", 16000); }, {"bare.wav", "without a \"fmt \" chunk"});
+  check_input_error([&] { io::decode_audio("RIFF" + u32(4) + "WAVE", "bare.wav", 16000); },
+                    {"bare.wav", "without a \"fmt \" chunk"});
 }
 
-TEST_CASE("finding: audio shorter than one output sample no longer crashes libsoxr", "[fuzz_findings]") {
+TEST_CASE("finding: audio shorter than one output sample no longer crashes libsoxr",
+          "[fuzz_findings]") {
   // fuzz/regressions/audio/aiff_shorter_than_one_output_sample: 20 samples at 128 kHz make no
   // sample at 2400 Hz, and libsoxr dereferenced the empty output buffer.
   const std::string dir = test::temp_dir();
-  const auto path = test::write_sound(dir + "/short.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_16, 128000, 1,
-                                      std::vector<float>(20, 0.5f));
+  const auto path = test::write_sound(dir + "/short.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_16,
+                                      128000, 1, std::vector<float>(20, 0.5f));
   check_input_error([&] { io::load_audio(path, 2400); }, {"short.aiff", "shorter than one sample"});
   CHECK(io::resample_audio(std::vector<float>(20, 0.5f), 128000, 2400).empty());
 }
 
-TEST_CASE("finding: a gesture id wins over another gesture's name that reads the same", "[fuzz_findings]") {
+TEST_CASE("finding: a gesture id wins over another gesture's name that reads the same",
+          "[fuzz_findings]") {
   // fuzz/corpus/bank_json/id_is_other_name: gesture [0] is named "2", gesture [1] has id 2;
   // the tag "2" used to find [0] by its name.
   const std::string dir = test::temp_dir();
   test::write_text(dir + "/clip.npz", "x");
   const auto bank = io::GestureBank::parse(
-      R"({"gestures": [{"id": "1", "name": "2", "file": "clip.npz"}, {"id": "2", "name": "b", "file": "clip.npz"}]})", dir);
+      R"({"gestures": [{"id": "1", "name": "2", "file": "clip.npz"}, {"id": "2", "name": "b", "file": "clip.npz"}]})",
+      dir);
   CHECK(&bank.find("2", "tag") == &bank.gestures()[1]);
   CHECK(&bank.find("1", "tag") == &bank.gestures()[0]);
   CHECK(&bank.find("b", "tag") == &bank.gestures()[1]);  // names still work
 }
 
-TEST_CASE("finding: a NUL in a manifest path or name is refused, not cut by the OS", "[fuzz_findings]") {
+TEST_CASE("finding: a NUL in a manifest path or name is refused, not cut by the OS",
+          "[fuzz_findings]") {
   // fuzz/corpus/manifest/name_nul: "a\u0000b" named the file a.npz's prefix "a".
-  check_input_error([] { pipeline::parse_manifest(R"({"audio": "a.wav", "words": "w", "name": "a\u0000b"})", "m.jsonl", "/in", "/out"); },
-                    {"m.jsonl: line 1", "name", "plain file name"});
-  check_input_error([] { pipeline::parse_manifest(R"({"audio": "a.wav\u0000x", "words": "w"})", "m.jsonl", "/in", "/out"); },
-                    {"m.jsonl: line 1", "audio", "without NUL"});
-  check_input_error([] { pipeline::parse_manifest("{\"audio\": \"a.wav\", \"words\": \"w\", \"x\\ny\": 1}", "m.jsonl", "/in", "/out"); },
-                    {"m.jsonl: line 1", "unknown field \"x\\x0ay\""});
+  check_input_error(
+      [] {
+        pipeline::parse_manifest(R"({"audio": "a.wav", "words": "w", "name": "a\u0000b"})",
+                                 "m.jsonl", "/in", "/out");
+      },
+      {"m.jsonl: line 1", "name", "plain file name"});
+  check_input_error(
+      [] {
+        pipeline::parse_manifest(R"({"audio": "a.wav\u0000x", "words": "w"})", "m.jsonl", "/in",
+                                 "/out");
+      },
+      {"m.jsonl: line 1", "audio", "without NUL"});
+  check_input_error(
+      [] {
+        pipeline::parse_manifest("{\"audio\": \"a.wav\", \"words\": \"w\", \"x\\ny\": 1}",
+                                 "m.jsonl", "/in", "/out");
+      },
+      {"m.jsonl: line 1", "unknown field \"x\\x0ay\""});
 }
 
-TEST_CASE("finding: external data pointing into the model file does not count its bytes twice", "[fuzz_findings]") {
+TEST_CASE("finding: external data pointing into the model file does not count its bytes twice",
+          "[fuzz_findings]") {
   // fuzz/corpus/model/external_self: file_bytes came out larger than the files on disk. Here
   // motion_std's bytes ride in the model file itself, as an unknown protobuf field at its end.
   auto proto = test::read_proto(test::tiny_model_path());
@@ -122,12 +145,15 @@ TEST_CASE("finding: hostile metadata is shown cut and escaped in one line", "[fu
   CHECK(what.size() < 300);
 }
 
-TEST_CASE("finding: a word or tag far past the audio is refused before its midpoint becomes a frame", "[fuzz_findings]") {
+TEST_CASE(
+    "finding: a word or tag far past the audio is refused before its midpoint becomes a frame",
+    "[fuzz_findings]") {
   // Review: a word [0.1, 1e300] passed (only starts were checked against the audio) and a tag on
   // it centred a clip at frame 1.5e301, cast to int.
   const std::string dir = test::temp_dir();
   const std::string kDemo = std::string(SIGCL_SOURCE_DIR) + "/demo";
-  test::write_text(dir + "/w.json", R"({"segments": [{"words": [{"word": "hello", "start": 0.1, "end": 1e300}]}]})");
+  test::write_text(dir + "/w.json",
+                   R"({"segments": [{"words": [{"word": "hello", "start": 0.1, "end": 1e300}]}]})");
   test::write_text(dir + "/t.json", R"([{"gesture": "RIGHT HAND WAVE", "word": 0}])");
   pipeline::UtteranceFiles f;
   f.audio = kDemo + "/speech.wav";
@@ -137,7 +163,8 @@ TEST_CASE("finding: a word or tag far past the audio is refused before its midpo
   pipeline::GenerateOptions o;
   o.bank = kDemo + "/bank";
   const auto model = model_io::load_model(std::string(SIGCL_SOURCE_DIR) + "/tests/data/tiny.onnx");
-  check_input_error([&] { pipeline::prepare_request(model, {f}, o); }, {"w.json", "word 0", "ends at 1e+300 s, after the audio ends"});
+  check_input_error([&] { pipeline::prepare_request(model, {f}, o); },
+                    {"w.json", "word 0", "ends at 1e+300 s, after the audio ends"});
   // The pipeline's own check, for API users.
   pipeline::Request r;
   pipeline::Utterance u;
@@ -155,7 +182,8 @@ TEST_CASE("finding: a word or tag far past the audio is refused before its midpo
   check_input_error([&] { pipe.run(r); }, {"utterance 0", "invalid time interval"});
 }
 
-TEST_CASE("finding: a Conv or Sigmoid node without an output is refused, not read past its end", "[fuzz_findings]") {
+TEST_CASE("finding: a Conv or Sigmoid node without an output is refused, not read past its end",
+          "[fuzz_findings]") {
   // Fuzzing (fuzz/regressions/model/conv_node_without_output): the audio-conv scan read
   // output(0) of nodes that declare none (a null protobuf field: UBSan, a crash without it).
   for (const char* op : {"Conv", "Sigmoid"}) {
@@ -171,7 +199,8 @@ TEST_CASE("finding: a Conv or Sigmoid node without an output is refused, not rea
     REQUIRE(cut);
     const auto path = test::write_proto(proto, test::temp_dir(), "no_output.onnx");
     const std::string what = test::refusal(path);
-    CHECK_THAT(what, Catch::Contains(std::string(op) == "Conv" ? "audio Conv #0" : "Sigmoid node") &&
-                         Catch::Contains("0 outputs, expected 1"));
+    CHECK_THAT(what,
+               Catch::Contains(std::string(op) == "Conv" ? "audio Conv #0" : "Sigmoid node") &&
+                   Catch::Contains("0 outputs, expected 1"));
   }
 }

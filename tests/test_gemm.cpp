@@ -8,8 +8,8 @@
 #include "host/common/error.h"
 #include "host/ops/gemm.h"
 #include "host/ops/gemm_tuning.h"
-#include "host/ops_harness/harness.h"
 #include "host/ops/tuning_cache.h"
+#include "host/ops_harness/harness.h"
 #include "tests/support.h"
 
 using namespace sigcl;
@@ -152,8 +152,7 @@ TEST_CASE("the tuning cache lives in SIGCL_CACHE_DIR, XDG_CACHE_HOME/sigcl or ~/
   CHECK(ops::TuningCache::default_path() == "/home/u/.cache/sigcl/tuning.json");
 }
 
-TEST_CASE("each GEMM variant runs its own kernels; SIGCL_GEMM_VARIANT forces one",
-          "[gemm]") {
+TEST_CASE("each GEMM variant runs its own kernels; SIGCL_GEMM_VARIANT forces one", "[gemm]") {
   auto& ctx = test::context();
   const int M = 30;
   cl::Buffer x = ctx.upload(ops::random_floats(M * kK, 3));
@@ -179,8 +178,8 @@ TEST_CASE("each GEMM variant runs its own kernels; SIGCL_GEMM_VARIANT forces one
     CHECK(seen == names);
   }
   ScopedEnv env("SIGCL_GEMM_VARIANT", "fast");
-  CHECK_THROWS_WITH(prepare(nullptr), Catch::Contains("SIGCL_GEMM_VARIANT") &&
-                                          Catch::Contains("fast"));
+  CHECK_THROWS_WITH(prepare(nullptr),
+                    Catch::Contains("SIGCL_GEMM_VARIANT") && Catch::Contains("fast"));
 }
 
 TEST_CASE("linear refuses views that overrun their buffers or alias", "[gemm]") {

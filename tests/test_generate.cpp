@@ -71,8 +71,8 @@ std::string bank_with_clip(const std::string& dir, const std::string& clip_bytes
 std::string clip_npz(int width, float fill) {
   io::NpzWriter w;
   const std::size_t T = 40;
-  w.add("poses", io::NpyArray::from_float32({T, std::size_t(width)},
-                                            std::vector<float>(T * width, fill)));
+  w.add("poses",
+        io::NpyArray::from_float32({T, std::size_t(width)}, std::vector<float>(T * width, fill)));
   w.add("trans", io::NpyArray::from_float32({T, 3}, std::vector<float>(T * 3, 0.0f)));
   w.add("mocap_frame_rate", io::NpyArray::from_float64({}, {30.0}));
   return w.to_bytes();
@@ -126,17 +126,19 @@ TEST_CASE("generate writes the BEAT2 npz, BVH and summary for the demo", "[gener
 TEST_CASE("generate's batch form runs a manifest in one device batch", "[generate][cli]") {
   const std::string dir = test::temp_dir(), out = dir + "/out";
   fs::create_directories(out);
-  write(dir + "/list.jsonl",
-        "{\"audio\": \"" + kDemo + "/speech.wav\", \"words\": \"" + kDemo +
-            "/speech.TextGrid\", \"tags\": \"" + kDemo + "/tags.json\", \"name\": \"a\", \"bvh\": true}\n"
-            "\n{\"audio\": \"" + kDemo + "/speech.wav\", \"words\": \"" + kDemo +
-            "/speech.TextGrid\", \"name\": \"b\", \"utterance\": 7}\n");
-  const auto r = test::run_cli("generate --quiet --model " + kModel + " --bank " + kDemo +
-                               "/bank --manifest " + dir + "/list.jsonl --out-dir " + out +
-                               " --steps 3");
+  write(dir + "/list.jsonl", "{\"audio\": \"" + kDemo + "/speech.wav\", \"words\": \"" + kDemo +
+                                 "/speech.TextGrid\", \"tags\": \"" + kDemo +
+                                 "/tags.json\", \"name\": \"a\", \"bvh\": true}\n"
+                                 "\n{\"audio\": \"" +
+                                 kDemo + "/speech.wav\", \"words\": \"" + kDemo +
+                                 "/speech.TextGrid\", \"name\": \"b\", \"utterance\": 7}\n");
+  const auto r =
+      test::run_cli("generate --quiet --model " + kModel + " --bank " + kDemo +
+                    "/bank --manifest " + dir + "/list.jsonl --out-dir " + out + " --steps 3");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  for (const char* f : {"a.npz", "a.bvh", "a.json", "b.npz", "b.json"}) CHECK(fs::exists(out + "/" + f));
+  for (const char* f : {"a.npz", "a.bvh", "a.json", "b.npz", "b.json"})
+    CHECK(fs::exists(out + "/" + f));
   CHECK_FALSE(fs::exists(out + "/b.bvh"));
   const auto a = nlohmann::json::parse(read(out + "/a.json"));
   const auto b = nlohmann::json::parse(read(out + "/b.json"));
@@ -157,8 +159,12 @@ TEST_CASE("generate refuses bad input with one line, exit 2 and no output", "[ge
   write(dir + "/nan.wav", float_wav({0.1f, NAN, 0.2f, 0.0f}, 24000));
   write(dir + "/truncated.TextGrid", grid.substr(0, grid.size() / 2));
   write(dir + "/garbage.TextGrid", "hello, I am not a TextGrid\n");
-  write(dir + "/order.json", whisper(R"({"word": "b", "start": 1.0, "end": 1.5}, {"word": "a", "start": 0.2, "end": 0.5})"));
-  write(dir + "/overlap.json", whisper(R"({"word": "a", "start": 0.2, "end": 0.9}, {"word": "b", "start": 0.5, "end": 1.0})"));
+  write(dir + "/order.json",
+        whisper(
+            R"({"word": "b", "start": 1.0, "end": 1.5}, {"word": "a", "start": 0.2, "end": 0.5})"));
+  write(dir + "/overlap.json",
+        whisper(
+            R"({"word": "a", "start": 0.2, "end": 0.9}, {"word": "b", "start": 0.5, "end": 1.0})"));
   write(dir + "/inf.json", whisper(R"({"word": "a", "start": 0.2, "end": 1e999})"));
   write(dir + "/tags_bad.json", "[{\"gesture\": \"RIGHT HAND WAVE\", \"word\": ");
   write(dir + "/tags_far.json", R"([{"gesture": "RIGHT HAND WAVE", "word": 999}])");
@@ -184,21 +190,39 @@ TEST_CASE("generate refuses bad input with one line, exit 2 and no output", "[ge
   const std::vector<Case> cases = {
       {"missing audio", with([&](Inputs& i) { i.audio = dir + "/none.wav"; }), dir + "/none.wav"},
       {"empty audio", with([&](Inputs& i) { i.audio = dir + "/empty"; }), dir + "/empty"},
-      {"truncated audio", with([&](Inputs& i) { i.audio = dir + "/truncated.wav"; }), "truncated.wav"},
+      {"truncated audio", with([&](Inputs& i) { i.audio = dir + "/truncated.wav"; }),
+       "truncated.wav"},
       {"not audio", with([&](Inputs& i) { i.audio = dir + "/text.wav"; }), "text.wav"},
       {"NaN audio", with([&](Inputs& i) { i.audio = dir + "/nan.wav"; }), "nan.wav"},
-      {"missing words", with([&](Inputs& i) { i.words = dir + "/none.TextGrid"; }), "none.TextGrid"},
+      {"missing words", with([&](Inputs& i) { i.words = dir + "/none.TextGrid"; }),
+       "none.TextGrid"},
       {"empty words", with([&](Inputs& i) { i.words = dir + "/empty"; }), dir + "/empty"},
-      {"truncated words", with([&](Inputs& i) { i.words = dir + "/truncated.TextGrid"; }), "truncated.TextGrid"},
-      {"not words", with([&](Inputs& i) { i.words = dir + "/garbage.TextGrid"; }), "garbage.TextGrid"},
-      {"words out of order", with([&](Inputs& i) { i.words = dir + "/order.json"; i.tags = ""; }), "order.json"},
-      {"words overlapping", with([&](Inputs& i) { i.words = dir + "/overlap.json"; i.tags = ""; }), "overlap.json"},
-      {"infinite word time", with([&](Inputs& i) { i.words = dir + "/inf.json"; i.tags = ""; }), "inf.json"},
+      {"truncated words", with([&](Inputs& i) { i.words = dir + "/truncated.TextGrid"; }),
+       "truncated.TextGrid"},
+      {"not words", with([&](Inputs& i) { i.words = dir + "/garbage.TextGrid"; }),
+       "garbage.TextGrid"},
+      {"words out of order", with([&](Inputs& i) {
+         i.words = dir + "/order.json";
+         i.tags = "";
+       }),
+       "order.json"},
+      {"words overlapping", with([&](Inputs& i) {
+         i.words = dir + "/overlap.json";
+         i.tags = "";
+       }),
+       "overlap.json"},
+      {"infinite word time", with([&](Inputs& i) {
+         i.words = dir + "/inf.json";
+         i.tags = "";
+       }),
+       "inf.json"},
       {"missing tags", with([&](Inputs& i) { i.tags = dir + "/none.json"; }), "none.json"},
       {"empty tags", with([&](Inputs& i) { i.tags = dir + "/empty"; }), dir + "/empty"},
       {"cut tags JSON", with([&](Inputs& i) { i.tags = dir + "/tags_bad.json"; }), "tags_bad.json"},
-      {"tag beyond the transcript", with([&](Inputs& i) { i.tags = dir + "/tags_far.json"; }), "tags_far.json"},
-      {"unknown gesture", with([&](Inputs& i) { i.tags = dir + "/tags_unknown.json"; }), "LEFT FOOT STOMP"},
+      {"tag beyond the transcript", with([&](Inputs& i) { i.tags = dir + "/tags_far.json"; }),
+       "tags_far.json"},
+      {"unknown gesture", with([&](Inputs& i) { i.tags = dir + "/tags_unknown.json"; }),
+       "LEFT FOOT STOMP"},
       {"tags without a bank", with([&](Inputs& i) { i.bank = ""; }), "--bank"},
       {"missing bank", with([&](Inputs& i) { i.bank = dir + "/nobank"; }), "nobank"},
       {"bad bank.json", with([&](Inputs& i) { i.bank = dir + "/bankjson"; }), "bank.json"},
@@ -206,8 +230,10 @@ TEST_CASE("generate refuses bad input with one line, exit 2 and no output", "[ge
       {"NaN clip", with([&](Inputs& i) { i.bank = nanclip; }), "clip.npz"},
       {"truncated clip", with([&](Inputs& i) { i.bank = cut; }), "clip.npz"},
       {"missing embedding", with([&](Inputs& i) { i.embedding = dir + "/none.npy"; }), "none.npy"},
-      {"short embedding", with([&](Inputs& i) { i.embedding = dir + "/emb_short.npy"; }), "emb_short.npy"},
-      {"NaN embedding", with([&](Inputs& i) { i.embedding = dir + "/emb_nan.npy"; }), "emb_nan.npy"},
+      {"short embedding", with([&](Inputs& i) { i.embedding = dir + "/emb_short.npy"; }),
+       "emb_short.npy"},
+      {"NaN embedding", with([&](Inputs& i) { i.embedding = dir + "/emb_nan.npy"; }),
+       "emb_nan.npy"},
       {"bad JMI mode", with([&](Inputs& i) { i.extra = "--jmi-mode sometimes"; }), "sometimes"},
       {"zero steps", with([&](Inputs& i) { i.extra = "--steps 0"; }), "steps"},
   };
@@ -241,15 +267,18 @@ TEST_CASE("generate takes BVH offsets from a user's SMPL-X model file", "[genera
   model.write(dir + "/SMPLX_TEST.npz");
 
   const std::string out = test::temp_dir();
-  auto r = test::run_cli(command(Inputs{}, out) + " --steps 2 --smplx-model " + dir + "/SMPLX_TEST.npz");
+  auto r =
+      test::run_cli(command(Inputs{}, out) + " --steps 2 --smplx-model " + dir + "/SMPLX_TEST.npz");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const io::BvhFile bvh = io::parse_bvh(read(out + "/out.bvh"), "out.bvh");
   REQUIRE(bvh.joints.size() == J);
   for (const auto& joint : bvh.joints) {
     if (joint.parent < 0) continue;
-    const int j = motion::joint_index(joint.name), p = motion::joint_index(bvh.joints[joint.parent].name);
-    for (int a = 0; a < 3; ++a) CHECK(joint.offset[a] == Approx(0.01 * (a + 1) * (j - p)).margin(1e-6));
+    const int j = motion::joint_index(joint.name),
+              p = motion::joint_index(bvh.joints[joint.parent].name);
+    for (int a = 0; a < 3; ++a)
+      CHECK(joint.offset[a] == Approx(0.01 * (a + 1) * (j - p)).margin(1e-6));
   }
 
   // A model file without the arrays: refused before anything is written.

@@ -11,9 +11,10 @@ using namespace sigcl;
 
 TEST_CASE("gpu_check.sh quick mode runs every step and writes its report", "[gpu_check]") {
   const std::string root = SIGCL_SOURCE_DIR, out = test::temp_dir();
-  const auto r = test::run_command("SIGCL_GPU_CHECK_QUICK=1 SIGCL_GPU_CHECK_SECONDS=240 "
-                                   "SIGCL_BIN=" SIGCL_CLI " OUT=" + out + " " + root +
-                                   "/tools/gpu_check.sh");
+  const auto r = test::run_command(
+      "SIGCL_GPU_CHECK_QUICK=1 SIGCL_GPU_CHECK_SECONDS=240 "
+      "SIGCL_BIN=" SIGCL_CLI " OUT=" +
+      out + " " + root + "/tools/gpu_check.sh");
   INFO(r.output);
   CHECK(r.exit_code == 0);
   std::ifstream f(out + "/gpu_check.json");

@@ -18,7 +18,8 @@ TEST_CASE("atomic write: the file appears whole, with no temporary left", "[io][
   CHECK(test::list_dir(dir) == std::vector<std::string>{"out.txt"});
 }
 
-TEST_CASE("atomic write: a producer that throws creates nothing and keeps the old file", "[io][atomic]") {
+TEST_CASE("atomic write: a producer that throws creates nothing and keeps the old file",
+          "[io][atomic]") {
   const std::string dir = test::temp_dir();
   io::write_file_atomic(dir + "/keep.txt", std::string("old"));
   CHECK_THROWS_AS(io::write_file_atomic(dir + "/keep.txt",
@@ -55,10 +56,13 @@ TEST_CASE("atomic write: a write that fails half-way removes its temporary file"
   CHECK(test::list_dir(dir) == std::vector<std::string>{"keep.txt"});
 }
 
-TEST_CASE("atomic write: a missing folder or a folder as target is the user's error", "[io][atomic]") {
+TEST_CASE("atomic write: a missing folder or a folder as target is the user's error",
+          "[io][atomic]") {
   const std::string dir = test::temp_dir();
-  test::check_input_error([&] { io::write_file_atomic(dir + "/no/such/dir/x.npz", std::string("x")); },
-                          {"x.npz", "cannot write", "No such file"});
-  test::check_input_error([&] { io::write_file_atomic(dir, std::string("x")); }, {dir, "is a folder"});
+  test::check_input_error(
+      [&] { io::write_file_atomic(dir + "/no/such/dir/x.npz", std::string("x")); },
+      {"x.npz", "cannot write", "No such file"});
+  test::check_input_error([&] { io::write_file_atomic(dir, std::string("x")); },
+                          {dir, "is a folder"});
   CHECK(test::list_dir(dir).empty());
 }

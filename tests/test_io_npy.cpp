@@ -16,11 +16,14 @@ namespace {
 double fixture_float(std::size_t i) { return i * 0.5 - 3; }
 std::int64_t fixture_int(std::size_t i) { return static_cast<std::int64_t>(i) * 7 - 20; }
 
-std::string fixture(const std::string& name) { return test::source_path("tests/fixtures/io/" + name); }
+std::string fixture(const std::string& name) {
+  return test::source_path("tests/fixtures/io/" + name);
+}
 
 }  // namespace
 
-TEST_CASE("npy: arrays written by numpy read back with their dtype, shape and values", "[io][npy]") {
+TEST_CASE("npy: arrays written by numpy read back with their dtype, shape and values",
+          "[io][npy]") {
   const NpyArray f4 = load_npy(fixture("f4.npy"));
   CHECK(f4.dtype == DType::f4);
   CHECK(f4.shape == std::vector<std::size_t>{2, 3});
@@ -37,10 +40,12 @@ TEST_CASE("npy: arrays written by numpy read back with their dtype, shape and va
   }
   const auto u1 = load_npy(fixture("u1.npy"));
   CHECK(u1.dtype == DType::u1);
-  for (std::size_t i = 0; i < u1.size(); ++i) CHECK(u1.as_int64()[i] == static_cast<std::int64_t>(i * 7 % 256));
+  for (std::size_t i = 0; i < u1.size(); ++i)
+    CHECK(u1.as_int64()[i] == static_cast<std::int64_t>(i * 7 % 256));
   const auto b1 = load_npy(fixture("b1.npy"));
   CHECK(b1.dtype == DType::b1);
-  for (std::size_t i = 0; i < b1.size(); ++i) CHECK(b1.as_float32()[i] == (i % 3 == 0 ? 1.0f : 0.0f));
+  for (std::size_t i = 0; i < b1.size(); ++i)
+    CHECK(b1.as_float32()[i] == (i % 3 == 0 ? 1.0f : 0.0f));
 
   const auto scalar = load_npy(fixture("scalar.npy"));
   CHECK(scalar.shape.empty());
@@ -61,11 +66,14 @@ TEST_CASE("npy: Fortran-order arrays and format 2.0 headers are read in C order"
 }
 
 TEST_CASE("npy: every dtype survives write then read", "[io][npy]") {
-  const std::vector<NpyArray> arrays = {
-      NpyArray::from_float32({2, 2}, {1.5f, -2, 3, 4}), NpyArray::from_float64({3}, {1e-300, -0.0, 7}),
-      NpyArray::from_int32({1, 2}, {-5, 6}), NpyArray::from_int64({}, {123456789012345}),
-      NpyArray::from_uint8({2}, {0, 255}), NpyArray::from_uint8({2}, {1, 0}, true),
-      NpyArray::from_string("neutral \xc3\xa9"), NpyArray::from_float32({0, 3}, {})};
+  const std::vector<NpyArray> arrays = {NpyArray::from_float32({2, 2}, {1.5f, -2, 3, 4}),
+                                        NpyArray::from_float64({3}, {1e-300, -0.0, 7}),
+                                        NpyArray::from_int32({1, 2}, {-5, 6}),
+                                        NpyArray::from_int64({}, {123456789012345}),
+                                        NpyArray::from_uint8({2}, {0, 255}),
+                                        NpyArray::from_uint8({2}, {1, 0}, true),
+                                        NpyArray::from_string("neutral \xc3\xa9"),
+                                        NpyArray::from_float32({0, 3}, {})};
   for (const auto& a : arrays) {
     const std::string bytes = serialize_npy(a);
     CHECK(bytes.size() % 64 == a.bytes.size() % 64);  // numpy aligns the data to 64 bytes
@@ -74,14 +82,18 @@ TEST_CASE("npy: every dtype survives write then read", "[io][npy]") {
     CHECK(b.shape == a.shape);
     CHECK(b.bytes == a.bytes);
   }
-  CHECK(parse_npy(serialize_npy(NpyArray::from_string("neutral \xc3\xa9")), "m").as_string() == "neutral \xc3\xa9");
+  CHECK(parse_npy(serialize_npy(NpyArray::from_string("neutral \xc3\xa9")), "m").as_string() ==
+        "neutral \xc3\xa9");
 }
 
-TEST_CASE("npy: malformed files are refused with one line naming the file and the problem", "[io][npy]") {
-  const std::string good = serialize_npy(NpyArray::from_float32({2, 3}, std::vector<float>(6, 1.0f)));
+TEST_CASE("npy: malformed files are refused with one line naming the file and the problem",
+          "[io][npy]") {
+  const std::string good =
+      serialize_npy(NpyArray::from_float32({2, 3}, std::vector<float>(6, 1.0f)));
   check_input_error([&] { parse_npy("", "e.npy"); }, {"e.npy", "magic"});
   check_input_error([&] { parse_npy("PK\x03\x04 not numpy", "z.npy"); }, {"z.npy", "magic"});
-  check_input_error([&] { parse_npy(good.substr(0, good.size() - 5), "t.npy"); }, {"t.npy", "truncated", "24"});
+  check_input_error([&] { parse_npy(good.substr(0, good.size() - 5), "t.npy"); },
+                    {"t.npy", "truncated", "24"});
   check_input_error([&] { parse_npy(good.substr(0, 20), "h.npy"); }, {"h.npy", "header truncated"});
   check_input_error([&] { parse_npy(good + "xx", "x.npy"); }, {"x.npy", "2 bytes after"});
 
@@ -95,22 +107,47 @@ TEST_CASE("npy: malformed files are refused with one line naming the file and th
     out += static_cast<char>(h.size() >> 8);
     return out + h;
   };
-  check_input_error([&] { parse_npy(with_header("{'descr': '>f4', 'fortran_order': False, 'shape': (1,), }") + "abcd", "be.npy"); },
-                    {"be.npy", ">f4", "big-endian"});
-  check_input_error([&] { parse_npy(with_header("{'descr': '|O', 'fortran_order': False, 'shape': (1,), }"), "o.npy"); },
-                    {"o.npy", "pickles"});
-  check_input_error([&] { parse_npy(with_header("{'descr': '<c8', 'fortran_order': False, 'shape': (1,), }"), "c.npy"); },
-                    {"c.npy", "<c8", "not supported"});
+  check_input_error(
+      [&] {
+        parse_npy(with_header("{'descr': '>f4', 'fortran_order': False, 'shape': (1,), }") + "abcd",
+                  "be.npy");
+      },
+      {"be.npy", ">f4", "big-endian"});
+  check_input_error(
+      [&] {
+        parse_npy(with_header("{'descr': '|O', 'fortran_order': False, 'shape': (1,), }"), "o.npy");
+      },
+      {"o.npy", "pickles"});
+  check_input_error(
+      [&] {
+        parse_npy(with_header("{'descr': '<c8', 'fortran_order': False, 'shape': (1,), }"),
+                  "c.npy");
+      },
+      {"c.npy", "<c8", "not supported"});
   check_input_error([&] { parse_npy(with_header("{'descr': '<f4', 'shape': (1,), }"), "k.npy"); },
                     {"k.npy", "fortran_order"});
-  check_input_error([&] { parse_npy(with_header("{'descr': '<f4', 'fortran_order': False, 'shape': (1,), 'x': 1}"), "u.npy"); },
-                    {"u.npy", "unexpected header key \"x\""});
+  check_input_error(
+      [&] {
+        parse_npy(with_header("{'descr': '<f4', 'fortran_order': False, 'shape': (1,), 'x': 1}"),
+                  "u.npy");
+      },
+      {"u.npy", "unexpected header key \"x\""});
   // Each dimension is allowed, their product is not: checked before any allocation.
   check_input_error(
-      [&] { parse_npy(with_header("{'descr': '<f4', 'fortran_order': False, 'shape': (100000, 100000, 100000), }"), "big.npy"); },
+      [&] {
+        parse_npy(
+            with_header(
+                "{'descr': '<f4', 'fortran_order': False, 'shape': (100000, 100000, 100000), }"),
+            "big.npy");
+      },
       {"big.npy", "more than", "elements"});
   check_input_error(
-      [&] { parse_npy(with_header("{'descr': '<f4', 'fortran_order': False, 'shape': (99999999999999999999999,), }"), "d.npy"); },
+      [&] {
+        parse_npy(
+            with_header(
+                "{'descr': '<f4', 'fortran_order': False, 'shape': (99999999999999999999999,), }"),
+            "d.npy");
+      },
       {"d.npy", "dimension larger"});
   std::string bad_version = good;
   bad_version[6] = 9;

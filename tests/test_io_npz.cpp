@@ -13,7 +13,9 @@ using sigcl::test::check_input_error;
 namespace {
 
 // Offsets of the zip records that describe a member's sizes (local header and central directory).
-std::size_t find(const std::string& s, const char* sig, std::size_t from = 0) { return s.find(std::string(sig, 4), from); }
+std::size_t find(const std::string& s, const char* sig, std::size_t from = 0) {
+  return s.find(std::string(sig, 4), from);
+}
 
 void put32(std::string& s, std::size_t at, std::uint32_t v) {
   for (int k = 0; k < 4; ++k) s[at + k] = static_cast<char>((v >> (8 * k)) & 0xff);
@@ -21,7 +23,8 @@ void put32(std::string& s, std::size_t at, std::uint32_t v) {
 
 std::uint32_t get32(const std::string& s, std::size_t at) {
   std::uint32_t v = 0;
-  for (int k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + k])) << (8 * k);
+  for (int k = 0; k < 4; ++k)
+    v |= static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + k])) << (8 * k);
   return v;
 }
 
@@ -46,8 +49,10 @@ TEST_CASE("npz: stored and deflated archives round-trip every member", "[io][npz
   w.add("mocap_frame_rate", NpyArray::from_int64({}, {30}));
   for (bool compress : {false, true}) {
     const std::string bytes = w.to_bytes(compress);
-    if (compress) CHECK(bytes.size() < big.size() * 4 / 4);  // deflate really ran
-    else CHECK(bytes.size() > big.size() * 4);
+    if (compress)
+      CHECK(bytes.size() < big.size() * 4 / 4);  // deflate really ran
+    else
+      CHECK(bytes.size() > big.size() * 4);
     const NpzReader r = NpzReader::from_bytes(bytes, "mem.npz");
     CHECK(r.names() == std::vector<std::string>{"poses", "gender", "mocap_frame_rate"});
     CHECK(r.get("poses").as_float32() == big);
@@ -60,7 +65,8 @@ TEST_CASE("npz: stored and deflated archives round-trip every member", "[io][npz
 
 TEST_CASE("npz: archives written by numpy (savez and savez_compressed) are read", "[io][npz]") {
   for (const char* name : {"stored.npz", "deflated.npz"}) {
-    const NpzReader r = NpzReader::open(test::source_path(std::string("tests/fixtures/io/") + name));
+    const NpzReader r =
+        NpzReader::open(test::source_path(std::string("tests/fixtures/io/") + name));
     CHECK(r.has("f4"));
     CHECK(r.has("fortran"));
     CHECK(r.get("model").as_string() == "smplx2020");
@@ -76,15 +82,17 @@ TEST_CASE("npz: numpy reads what NpzWriter wrote", "[io][npz]") {
   w.add("a", NpyArray::from_float32({2, 3}, {0, 1, 2, 3, 4, 5}));
   w.add("s", NpyArray::from_string("smplx2020"));
   w.write(path);
-  const auto r = test::run_numpy("d = np.load('" + path +
-                                  "'); assert d['a'].shape == (2, 3) and d['a'].dtype == np.float32 and d['a'][1, 2] == 5; "
-                                  "assert str(d['s']) == 'smplx2020'; print('ok')");
+  const auto r = test::run_numpy(
+      "d = np.load('" + path +
+      "'); assert d['a'].shape == (2, 3) and d['a'].dtype == np.float32 and d['a'][1, 2] == 5; "
+      "assert str(d['s']) == 'smplx2020'; print('ok')");
   INFO(r.output);
   CHECK(r.exit_code == 0);
   CHECK(r.output == "ok\n");
 }
 
-TEST_CASE("npz: a member declaring more than the limit is refused before it is inflated", "[io][npz]") {
+TEST_CASE("npz: a member declaring more than the limit is refused before it is inflated",
+          "[io][npz]") {
   NpzWriter w;
   w.add("poses", NpyArray::from_float32({1000}, std::vector<float>(1000, 0.0f)));
   const std::string zip = w.to_bytes(true);
@@ -93,7 +101,8 @@ TEST_CASE("npz: a member declaring more than the limit is refused before it is i
   check_input_error([&] { r.get("poses"); }, {"bomb.npz: poses", "declares", "limit"});
   // Under the limit but more than deflate can make of the compressed bytes.
   const NpzReader r2 = NpzReader::from_bytes(with_declared_size(zip, 200u << 20), "ratio.npz");
-  check_input_error([&] { r2.get("poses"); }, {"ratio.npz: poses", "more than deflate can produce"});
+  check_input_error([&] { r2.get("poses"); },
+                    {"ratio.npz: poses", "more than deflate can produce"});
 }
 
 TEST_CASE("npz: a member inflating past its declared size is refused", "[io][npz]") {
@@ -108,11 +117,13 @@ TEST_CASE("npz: a member inflating past its declared size is refused", "[io][npz
 
 TEST_CASE("npz: broken archives and missing members name the file", "[io][npz]") {
   check_input_error([] { NpzReader::from_bytes("", "e.npz"); }, {"e.npz", "empty"});
-  check_input_error([] { NpzReader::from_bytes("this is not a zip file at all", "t.npz"); }, {"t.npz", "not a valid"});
+  check_input_error([] { NpzReader::from_bytes("this is not a zip file at all", "t.npz"); },
+                    {"t.npz", "not a valid"});
   NpzWriter w;
   w.add("poses", NpyArray::from_float32({4}, {1, 2, 3, 4}));
   const std::string zip = w.to_bytes(false);
-  check_input_error([&] { NpzReader::from_bytes(zip.substr(0, zip.size() / 2), "cut.npz"); }, {"cut.npz"});
+  check_input_error([&] { NpzReader::from_bytes(zip.substr(0, zip.size() / 2), "cut.npz"); },
+                    {"cut.npz"});
   const NpzReader r = NpzReader::from_bytes(zip, "m.npz");
   check_input_error([&] { r.get("trans"); }, {"m.npz", "missing array \"trans\"", "poses"});
   // A stored member whose bytes were damaged: its CRC no longer matches.

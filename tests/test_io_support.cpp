@@ -29,11 +29,13 @@ bool file_exists(const std::string& path) { return std::filesystem::exists(path)
 
 std::vector<std::string> list_dir(const std::string& dir) {
   std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    names.push_back(e.path().filename().string());
   return names;
 }
 
-std::string write_sound(const std::string& path, int format, int rate, int channels, const std::vector<float>& frames) {
+std::string write_sound(const std::string& path, int format, int rate, int channels,
+                        const std::vector<float>& frames) {
   SF_INFO info{};
   info.samplerate = rate;
   info.channels = channels;
@@ -47,16 +49,18 @@ std::string write_sound(const std::string& path, int format, int rate, int chann
   return path;
 }
 
-std::string clip_npz(int n_frames, double fps, const std::function<double(int, int)>& pose, int width,
-                     const std::string& rate_key, bool with_trans) {
+std::string clip_npz(int n_frames, double fps, const std::function<double(int, int)>& pose,
+                     int width, const std::string& rate_key, bool with_trans) {
   std::vector<double> p(static_cast<std::size_t>(n_frames) * width);
   for (int t = 0; t < n_frames; ++t)
     for (int c = 0; c < width; ++c) p[static_cast<std::size_t>(t) * width + c] = pose(t, c);
   io::NpzWriter npz;
-  npz.add("poses", io::NpyArray::from_float64({static_cast<std::size_t>(n_frames), static_cast<std::size_t>(width)}, p));
+  npz.add("poses", io::NpyArray::from_float64(
+                       {static_cast<std::size_t>(n_frames), static_cast<std::size_t>(width)}, p));
   if (with_trans)
-    npz.add("trans", io::NpyArray::from_float64({static_cast<std::size_t>(n_frames), 3},
-                                                std::vector<double>(static_cast<std::size_t>(n_frames) * 3, 0.0)));
+    npz.add("trans", io::NpyArray::from_float64(
+                         {static_cast<std::size_t>(n_frames), 3},
+                         std::vector<double>(static_cast<std::size_t>(n_frames) * 3, 0.0)));
   if (!rate_key.empty()) npz.add(rate_key, io::NpyArray::from_float64({}, {fps}));
   return npz.to_bytes();
 }
@@ -93,6 +97,8 @@ CliResult run_numpy(const std::string& code) {
   return r;
 }
 
-std::string source_path(const std::string& relative) { return std::string(SIGCL_SOURCE_DIR) + "/" + relative; }
+std::string source_path(const std::string& relative) {
+  return std::string(SIGCL_SOURCE_DIR) + "/" + relative;
+}
 
 }  // namespace sigcl::test

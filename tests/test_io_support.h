@@ -16,12 +16,14 @@ std::vector<std::string> list_dir(const std::string& dir);
 
 // A sound file through libsndfile: `format` is an SF_FORMAT_* major|subtype; `frames` holds
 // frames × channels interleaved samples.
-std::string write_sound(const std::string& path, int format, int rate, int channels, const std::vector<float>& frames);
+std::string write_sound(const std::string& path, int format, int rate, int channels,
+                        const std::vector<float>& frames);
 
 // An SMPL-X clip .npz: poses [T, width] from pose(t, column), mocap_frame_rate = fps under
 // `rate_key` (none when empty), trans [T,3] zeros unless `with_trans` is false.
-std::string clip_npz(int n_frames, double fps, const std::function<double(int, int)>& pose, int width = 165,
-                     const std::string& rate_key = "mocap_frame_rate", bool with_trans = true);
+std::string clip_npz(int n_frames, double fps, const std::function<double(int, int)>& pose,
+                     int width = 165, const std::string& rate_key = "mocap_frame_rate",
+                     bool with_trans = true);
 
 // A one-line error: what the InputError thrown by `f` said ("" when nothing was thrown; a test
 // failure when something else was thrown).

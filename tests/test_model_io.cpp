@@ -87,7 +87,8 @@ TEST_CASE("the tiny model loads with the config of tools/configs/tiny.json", "[m
   const std::int64_t d = c.d_model;
   CHECK(m.tensor("motion_in.weight").shape == std::vector<std::int64_t>{c.d_motion, 337});
   CHECK(m.tensor("film.2.weight").shape == std::vector<std::int64_t>{2 * c.d_motion, d});
-  CHECK(m.tensor("encoder.layers.1.self_attn.in_proj_weight").shape == std::vector<std::int64_t>{3 * d, d});
+  CHECK(m.tensor("encoder.layers.1.self_attn.in_proj_weight").shape ==
+        std::vector<std::int64_t>{3 * d, d});
   CHECK(m.tensor("encoder.layers.1.linear2.weight").shape == std::vector<std::int64_t>{d, c.d_ff});
   CHECK(m.tensor("text_emb.weight").shape == std::vector<std::int64_t>{c.vocab_size, c.d_text});
   CHECK(m.tensor("pe").shape == std::vector<std::int64_t>{c.pe_rows, d});
@@ -151,19 +152,24 @@ TEST_CASE("a model with external data loads the same tensors", "[model_io]") {
   const auto m = load_model(path);
   for (const auto& t : proto.graph().initializer())
     CHECK(loaded_floats(m, t.name()) == loaded_floats(original, t.name()));
-  std::ifstream onnx_file(path, std::ios::binary | std::ios::ate), bin(dir + "/weights.bin", std::ios::binary | std::ios::ate);
-  CHECK(m.file_bytes == static_cast<std::uint64_t>(onnx_file.tellg()) + static_cast<std::uint64_t>(bin.tellg()));
+  std::ifstream onnx_file(path, std::ios::binary | std::ios::ate),
+      bin(dir + "/weights.bin", std::ios::binary | std::ios::ate);
+  CHECK(m.file_bytes ==
+        static_cast<std::uint64_t>(onnx_file.tellg()) + static_cast<std::uint64_t>(bin.tellg()));
 }
 
 TEST_CASE("a model file over 64 MB loads", "[model_io]") {
   // Widen d_ff until the feed-forward weights alone pass 64 MiB.
   auto proto = test::read_proto(test::tiny_model_path());
   const auto tiny = load_model(test::tiny_model_path());
-  const std::int64_t d = tiny.config.d_model, d_ff = (std::int64_t{64} << 20) / (4 * tiny.config.n_layers * 2 * d) + 64;
+  const std::int64_t d = tiny.config.d_model,
+                     d_ff = (std::int64_t{64} << 20) / (4 * tiny.config.n_layers * 2 * d) + 64;
   test::set_metadata(proto, "signature.d_ff", std::to_string(d_ff));
   for (int l = 0; l < tiny.config.n_layers; ++l) {
     const std::string p = "encoder.layers." + std::to_string(l) + ".";
-    for (auto [name, rows, cols] : {std::tuple{"linear1.weight", d_ff, d}, {"linear1.bias", d_ff, 1}, {"linear2.weight", d, d_ff}}) {
+    for (auto [name, rows, cols] : {std::tuple{"linear1.weight", d_ff, d},
+                                    {"linear1.bias", d_ff, 1},
+                                    {"linear2.weight", d, d_ff}}) {
       auto& t = test::initializer(proto, p + name);
       t.clear_dims();
       t.add_dims(rows);
@@ -176,7 +182,8 @@ TEST_CASE("a model file over 64 MB loads", "[model_io]") {
   const auto path = test::write_proto(proto, test::temp_dir(), "large.onnx");
   const auto t0 = std::chrono::steady_clock::now();
   const auto m = load_model(path);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CHECK(m.file_bytes > (std::uint64_t{64} << 20));
   CHECK(m.config.d_ff == d_ff);
   const auto& w = m.tensor("encoder.layers.1.linear2.weight");
@@ -195,13 +202,15 @@ TEST_CASE("int64 and int32 tensors decode from raw_data and typed fields", "[mod
   for (auto v : want64) t.add_int64_data(v);
   auto typed = model_io::decode_tensor(t, "mem").tensor;
   CHECK(typed->dtype == model_io::DType::i64);
-  CHECK(std::vector<std::int64_t>(typed->i64(), typed->i64() + 6) == std::vector<std::int64_t>(want64, want64 + 6));
+  CHECK(std::vector<std::int64_t>(typed->i64(), typed->i64() + 6) ==
+        std::vector<std::int64_t>(want64, want64 + 6));
   CHECK_THROWS_AS(typed->f32(), std::logic_error);
 
   t.clear_int64_data();
   t.set_raw_data(want64, sizeof want64);
   auto raw = model_io::decode_tensor(t, "mem").tensor;
-  CHECK(std::vector<std::int64_t>(raw->i64(), raw->i64() + 6) == std::vector<std::int64_t>(want64, want64 + 6));
+  CHECK(std::vector<std::int64_t>(raw->i64(), raw->i64() + 6) ==
+        std::vector<std::int64_t>(want64, want64 + 6));
 
   onnx::TensorProto s;
   s.set_name("small");
@@ -209,8 +218,10 @@ TEST_CASE("int64 and int32 tensors decode from raw_data and typed fields", "[mod
   s.set_data_type(onnx::TensorProto::INT32);
   for (int v : {5, -6, 7, -8}) s.add_int32_data(v);
   auto i32 = model_io::decode_tensor(s, "mem").tensor;
-  CHECK(std::vector<std::int32_t>(i32->i32(), i32->i32() + 4) == std::vector<std::int32_t>{5, -6, 7, -8});
+  CHECK(std::vector<std::int32_t>(i32->i32(), i32->i32() + 4) ==
+        std::vector<std::int32_t>{5, -6, 7, -8});
   CHECK(reinterpret_cast<std::uintptr_t>(i32->data()) % 64 == 0);
   s.add_int32_data(9);  // five values for four elements
-  CHECK_THROWS_WITH(model_io::decode_tensor(s, "mem"), "mem: tensor 'small' has 5 values, expected 4 for shape [4]");
+  CHECK_THROWS_WITH(model_io::decode_tensor(s, "mem"),
+                    "mem: tensor 'small' has 5 values, expected 4 for shape [4]");
 }

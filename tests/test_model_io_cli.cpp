@@ -9,7 +9,8 @@
 using namespace sigcl;
 using Catch::Matchers::Contains;
 
-TEST_CASE("sigcl inspect --json reports the tiny model's config, counts and conv stack", "[model_io][cli]") {
+TEST_CASE("sigcl inspect --json reports the tiny model's config, counts and conv stack",
+          "[model_io][cli]") {
   const auto r = test::run_cli("inspect --json '" + test::tiny_model_path() + "'");
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.output);
@@ -44,5 +45,6 @@ TEST_CASE("sigcl inspect exits 2 with the one-line reason for a bad model", "[mo
   const auto path = test::write_proto(proto, test::temp_dir(), "bad.onnx");
   const auto r = test::run_cli("inspect '" + path + "'");
   CHECK(r.exit_code == 2);
-  CHECK(r.output == "sigcl: " + path + ": tensor 'time_embed.2.bias' is missing, expected shape [64]\n");
+  CHECK(r.output ==
+        "sigcl: " + path + ": tensor 'time_embed.2.bias' is missing, expected shape [64]\n");
 }

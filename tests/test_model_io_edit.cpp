@@ -26,7 +26,8 @@ std::string write_bytes(const std::string& bytes, const std::string& dir, const 
   return path;
 }
 
-std::string write_proto(const onnx::ModelProto& proto, const std::string& dir, const std::string& name) {
+std::string write_proto(const onnx::ModelProto& proto, const std::string& dir,
+                        const std::string& name) {
   return write_bytes(proto.SerializeAsString(), dir, name);
 }
 
@@ -38,7 +39,8 @@ onnx::TensorProto& initializer(onnx::ModelProto& proto, const std::string& name)
 
 void remove_initializer(onnx::ModelProto& proto, const std::string& name) {
   auto* inits = proto.mutable_graph()->mutable_initializer();
-  auto it = std::find_if(inits->begin(), inits->end(), [&](const auto& t) { return t.name() == name; });
+  auto it =
+      std::find_if(inits->begin(), inits->end(), [&](const auto& t) { return t.name() == name; });
   if (it == inits->end()) throw std::runtime_error("tiny.onnx has no initializer " + name);
   inits->erase(it);
 }
@@ -56,7 +58,8 @@ void set_metadata(onnx::ModelProto& proto, const std::string& key, const std::st
 
 void remove_metadata(onnx::ModelProto& proto, const std::string& key) {
   auto* props = proto.mutable_metadata_props();
-  auto it = std::find_if(props->begin(), props->end(), [&](const auto& kv) { return kv.key() == key; });
+  auto it =
+      std::find_if(props->begin(), props->end(), [&](const auto& kv) { return kv.key() == key; });
   if (it == props->end()) throw std::runtime_error("tiny.onnx has no metadata key " + key);
   props->erase(it);
 }

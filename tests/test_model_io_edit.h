@@ -10,7 +10,8 @@ namespace sigcl::test {
 std::string tiny_model_path();
 onnx::ModelProto read_proto(const std::string& path);
 // Writes `proto` as dir/name and returns the path.
-std::string write_proto(const onnx::ModelProto& proto, const std::string& dir, const std::string& name);
+std::string write_proto(const onnx::ModelProto& proto, const std::string& dir,
+                        const std::string& name);
 std::string write_bytes(const std::string& bytes, const std::string& dir, const std::string& name);
 
 onnx::TensorProto& initializer(onnx::ModelProto& proto, const std::string& name);

@@ -12,8 +12,10 @@
 
 TEST_CASE("the Python reference passes its tests and reproduces tests/data", "[model_io][tools]") {
   const std::string log = sigcl::test::temp_dir() + "/test_reference.log";
-  const std::string cmd = "cd '" SIGCL_SOURCE_DIR "' && PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 "
-                          "tools/test_reference.py > '" + log + "' 2>&1";
+  const std::string cmd = "cd '" SIGCL_SOURCE_DIR
+                          "' && PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 "
+                          "tools/test_reference.py > '" +
+                          log + "' 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream output;

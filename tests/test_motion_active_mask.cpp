@@ -18,7 +18,8 @@ namespace {
 std::vector<float> clip(int n, const std::vector<std::pair<int, double>>& amp) {
   std::vector<double> poses(static_cast<std::size_t>(n) * kPoseWidth, 0.0);
   for (int t = 0; t < n; ++t)
-    for (const auto& [j, a] : amp) poses[static_cast<std::size_t>(t) * kPoseWidth + 3 * j] = a * std::sin(0.3 * t);
+    for (const auto& [j, a] : amp)
+      poses[static_cast<std::size_t>(t) * kPoseWidth + 3 * j] = a * std::sin(0.3 * t);
   return poses_to_rot6d(poses, n);
 }
 
@@ -29,7 +30,8 @@ double variance_of(const std::vector<float>& r6, int n, int j) {
     double s = 0, ss = 0;
     for (int t = 0; t < n; ++t) s += r6[static_cast<std::size_t>(t) * 330 + 6 * j + c];
     const double mean = s / n;
-    for (int t = 0; t < n; ++t) ss += std::pow(r6[static_cast<std::size_t>(t) * 330 + 6 * j + c] - mean, 2);
+    for (int t = 0; t < n; ++t)
+      ss += std::pow(r6[static_cast<std::size_t>(t) * 330 + 6 * j + c] - mean, 2);
     v += ss / n;
   }
   return v;
@@ -37,12 +39,14 @@ double variance_of(const std::vector<float>& r6, int n, int j) {
 
 }  // namespace
 
-TEST_CASE("active mask: joints above rho x max and v_min, plus parents to the depth", "[motion][jmi]") {
+TEST_CASE("active mask: joints above rho x max and v_min, plus parents to the depth",
+          "[motion][jmi]") {
   const int n = 60;
   // right_wrist (21) moves most, right_elbow (19) half as much, left_knee (4) barely.
   const auto r6 = clip(n, {{21, 1.0}, {19, 0.6}, {4, 0.05}});
   const jmi::ActiveMask m = jmi::compute_active_mask(r6, n);
-  for (int j = 0; j < kJoints; ++j) CHECK(m.variance[j] == Approx(variance_of(r6, n, j)).margin(1e-12));
+  for (int j = 0; j < kJoints; ++j)
+    CHECK(m.variance[j] == Approx(variance_of(r6, n, j)).margin(1e-12));
   CHECK(m.active[21]);
   CHECK(m.active[19]);
   CHECK(!m.active[4]);  // v_4 far below 0.2 · v_21
@@ -62,7 +66,8 @@ TEST_CASE("active mask: joints above rho x max and v_min, plus parents to the de
   CHECK(jmi::compute_active_mask(r6, n, {0.0, 10.0, 0}).count() == 0);
 }
 
-TEST_CASE("active mask: a still clip has no active joint; manual masks are taken as given", "[motion][jmi]") {
+TEST_CASE("active mask: a still clip has no active joint; manual masks are taken as given",
+          "[motion][jmi]") {
   const auto still = clip(20, {});
   CHECK(jmi::compute_active_mask(still, 20).count() == 0);
   const auto r6 = clip(20, {{21, 1.0}});
@@ -71,16 +76,21 @@ TEST_CASE("active mask: a still clip has no active joint; manual masks are taken
   CHECK(m.active[22]);
   CHECK(!m.active[21]);
   CHECK(m.variance[21] > 0);
-  test::check_input_error([&] { jmi::compute_active_mask(r6, 20, {1.5, 1e-4, 1}); }, {"rho", "[0, 1]"});
+  test::check_input_error(
+      [&] {
+        jmi::compute_active_mask(r6, 20, {1.5, 1e-4, 1});
+      },
+      {"rho", "[0, 1]"});
   test::check_input_error([&] { jmi::compute_active_mask(r6, 20, {0.2, -1, 1}); }, {"v_min"});
   test::check_input_error([&] { jmi::compute_active_mask(r6, 20, {0.2, 1e-4, -1}); }, {"depth"});
 }
 
 TEST_CASE("gesture-mask CLI prints the active joints as text and JSON", "[motion][jmi][cli]") {
   const std::string dir = test::temp_dir();
-  const std::string path = test::write_text(dir + "/wave.npz", test::clip_npz(90, 60, [](int t, int c) {
-                                              return c == 3 * 19 + 2 ? 0.9 * std::sin(0.2 * t) : 0.0;
-                                            }));
+  const std::string path =
+      test::write_text(dir + "/wave.npz", test::clip_npz(90, 60, [](int t, int c) {
+                         return c == 3 * 19 + 2 ? 0.9 * std::sin(0.2 * t) : 0.0;
+                       }));
   const auto text = test::run_cli("gesture-mask " + path);
   INFO(text.output);
   CHECK(text.exit_code == 0);
@@ -106,7 +116,9 @@ TEST_CASE("gesture-mask CLI prints the active joints as text and JSON", "[motion
   const auto bad = test::run_cli("gesture-mask " + dir + "/none.npz");
   CHECK(bad.exit_code == 2);
   CHECK(bad.output.find("none.npz: cannot open") != std::string::npos);
-  const auto smplh = test::write_text(dir + "/h.npz", test::clip_npz(10, 30, [](int, int) { return 0.0; }, 156));
+  const auto smplh =
+      test::write_text(dir + "/h.npz", test::clip_npz(
+                                           10, 30, [](int, int) { return 0.0; }, 156));
   const auto wide = test::run_cli("gesture-mask " + smplh);
   CHECK(wide.exit_code == 2);
   CHECK(wide.output.find("h.npz: poses: expected 165 columns") != std::string::npos);

@@ -30,15 +30,16 @@ PoseTrack spinning(int n_frames, double fps) {
 }  // namespace
 
 TEST_CASE("resample: frame count spans the source's duration", "[motion][resample]") {
-  CHECK(resample_clip(spinning(90, 60), 60).n_frames == 45);   // 89/60 s -> frames 0..44
+  CHECK(resample_clip(spinning(90, 60), 60).n_frames == 45);  // 89/60 s -> frames 0..44
   CHECK(resample_clip(spinning(121, 120), 120).n_frames == 31);
-  CHECK(resample_clip(spinning(25, 24), 24).n_frames == 31);    // 1 s at 24 -> 30 FPS: 0..30
+  CHECK(resample_clip(spinning(25, 24), 24).n_frames == 31);  // 1 s at 24 -> 30 FPS: 0..30
   CHECK(resample_clip(spinning(1, 50), 50).n_frames == 1);
   const PoseTrack same = spinning(10, 30);
   CHECK(resample_clip(same, 30).poses == same.poses);
 }
 
-TEST_CASE("resample: constant-rate rotations and translations land where the time says", "[motion][resample]") {
+TEST_CASE("resample: constant-rate rotations and translations land where the time says",
+          "[motion][resample]") {
   for (double src : {24.0, 25.0, 60.0, 100.0, 120.0}) {
     const int n = static_cast<int>(2 * src) + 1;  // 2 s
     const PoseTrack out = resample_clip(spinning(n, src), src);
@@ -67,7 +68,8 @@ TEST_CASE("resample: slerp between distant keys stays on the rotation path", "[m
   const PoseTrack out = resample_clip(p, 2);
   REQUIRE(out.n_frames == 16);
   for (int i = 0; i < 16; ++i) {
-    CHECK(out.poses[static_cast<std::size_t>(i) * kPoseWidth + 1] == Approx(2 * M_PI / 3 * i / 15.0).margin(1e-9));
+    CHECK(out.poses[static_cast<std::size_t>(i) * kPoseWidth + 1] ==
+          Approx(2 * M_PI / 3 * i / 15.0).margin(1e-9));
     CHECK(out.poses[static_cast<std::size_t>(i) * kPoseWidth] == Approx(0).margin(1e-12));
   }
 }

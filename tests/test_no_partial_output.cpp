@@ -76,7 +76,8 @@ TEST_CASE("atomic file set: nothing appears unless every file was written", "[io
   CHECK(names == std::vector<std::string>{"a.txt", "b.txt"});
 }
 
-TEST_CASE("generate: a write failing after sampling leaves no output of the request", "[generate]") {
+TEST_CASE("generate: a write failing after sampling leaves no output of the request",
+          "[generate]") {
   // What `sigcl generate` does, through the library: read the inputs, sample on the device, then
   // write — with the disk "full" (a file-size limit) from the moment sampling is done. (A limit
   // on the CLI process itself would also stop PoCL, which writes preprocessed kernel sources on
@@ -85,7 +86,8 @@ TEST_CASE("generate: a write failing after sampling leaves no output of the requ
   std::vector<float> tone(24000);
   for (std::size_t i = 0; i < tone.size(); ++i) tone[i] = 0.2f * std::sin(0.05f * float(i));
   test::write_sound(dir + "/a.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, 24000, 1, tone);
-  test::write_text(dir + "/a.json", R"({"segments": [{"words": [{"word": "hello", "start": 0.1, "end": 0.6}]}]})");
+  test::write_text(dir + "/a.json",
+                   R"({"segments": [{"words": [{"word": "hello", "start": 0.1, "end": 0.6}]}]})");
   pipeline::UtteranceFiles a, b;
   a.audio = dir + "/a.wav";
   a.words = dir + "/a.json";
@@ -115,7 +117,8 @@ TEST_CASE("generate: a write failing after sampling leaves no output of the requ
   at_sizes.utterances[1].files.out = sizes_dir + "/b.npz";
   CHECK(pipeline::write_outputs(at_sizes, result, skeleton, info).size() == 5);
   std::uintmax_t a_max = 0;
-  for (const char* f : {"a.npz", "a.bvh", "a.json", "b.json"}) a_max = std::max(a_max, fs::file_size(sizes_dir + "/" + f));
+  for (const char* f : {"a.npz", "a.bvh", "a.json", "b.json"})
+    a_max = std::max(a_max, fs::file_size(sizes_dir + "/" + f));
   const auto b_npz = fs::file_size(sizes_dir + "/b.npz");
   REQUIRE(a_max < b_npz);
 

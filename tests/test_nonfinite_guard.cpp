@@ -35,9 +35,8 @@ TEST_CASE("generate: a poisoned final sample exits 5 naming the device, nothing 
           "[generate][nonfinite]") {
   const std::string root = SIGCL_SOURCE_DIR, demo = root + "/demo", dir = test::temp_dir();
   const std::string args = "generate --quiet --steps 2 --model " + root +
-                           "/tests/data/tiny.onnx --audio " + demo + "/speech.wav --words " +
-                           demo + "/speech.TextGrid --out " + dir + "/out.npz --bvh " + dir +
-                           "/out.bvh";
+                           "/tests/data/tiny.onnx --audio " + demo + "/speech.wav --words " + demo +
+                           "/speech.TextGrid --out " + dir + "/out.npz --bvh " + dir + "/out.bvh";
   const auto r = test::run_cli(args, "SIGCL_TEST_POISON_SAMPLE=7");
   INFO(r.output);
   CHECK(r.exit_code == cl::kExitNonFinite);

@@ -53,9 +53,9 @@ tinygltf::Model load_glb(const std::string& glb) {
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string err, warn;
-  const bool ok = loader.LoadBinaryFromMemory(
-      &model, &err, &warn, reinterpret_cast<const unsigned char*>(glb.data()),
-      static_cast<unsigned>(glb.size()));
+  const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                              reinterpret_cast<const unsigned char*>(glb.data()),
+                                              static_cast<unsigned>(glb.size()));
   INFO(err << warn);
   REQUIRE(ok);
   return model;

@@ -96,12 +96,13 @@ TEST_CASE("an unknown device names the request and lists what exists", "[runtime
   }
   {
     ScopedEnv env("SIGCL_DEVICE", "no-such-device-xyz");
-    CHECK_THROWS_WITH(cl::select_device(devices, ""), Catch::Contains("SIGCL_DEVICE") &&
-                                                          Catch::Contains("no-such-device-xyz"));
+    CHECK_THROWS_WITH(cl::select_device(devices, ""),
+                      Catch::Contains("SIGCL_DEVICE") && Catch::Contains("no-such-device-xyz"));
   }
 }
 
-TEST_CASE("the CLI exits 2 naming an unknown device from --device or SIGCL_DEVICE", "[runtime][cli]") {
+TEST_CASE("the CLI exits 2 naming an unknown device from --device or SIGCL_DEVICE",
+          "[runtime][cli]") {
   auto r = test::run_cli("selftest --device no-such-device-xyz", "-u SIGCL_DEVICE");
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Catch::Contains("no-such-device-xyz") && Catch::Contains("available"));
@@ -174,7 +175,8 @@ TEST_CASE("kernel launches are timed by an attached profiler", "[runtime]") {
   cl::Profiler prof;
   ctx.set_profiler(&prof);
   const int n = 4096;
-  cl::Buffer x = ctx.upload(std::vector<float>(n, 1.0f)), y = ctx.upload(std::vector<float>(n, 2.0f));
+  cl::Buffer x = ctx.upload(std::vector<float>(n, 1.0f)),
+             y = ctx.upload(std::vector<float>(n, 2.0f));
   cl::Kernel k = ctx.kernel("selftest.cl", "selftest_axpy");
   k.args(n, 3.0f, x, y);
   for (int i = 0; i < 3; ++i) ctx.launch(k, cl::Range(n), cl::Range(64), "axpy");

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "host/io/npz.h"
-#include "host/pipeline/pipeline.h"
 #include "host/ops_harness/harness.h"
+#include "host/pipeline/pipeline.h"
 #include "tests/support.h"
 
 using namespace sigcl;
@@ -116,8 +116,7 @@ TEST_CASE("sampling is reproducible and independent of batch composition", "[sam
   CHECK(tiny_pipeline().run(other).utterances[1].normalized != a.utterances[1].normalized);
 }
 
-TEST_CASE("after the last step the handshake regions of consecutive windows agree",
-          "[sampler]") {
+TEST_CASE("after the last step the handshake regions of consecutive windows agree", "[sampler]") {
   const auto in = io::NpzReader::open(kData + "sampler_inputs.npz");
   pipeline::Request r = golden_request(in);
   r.steps = 3;

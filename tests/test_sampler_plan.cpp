@@ -49,7 +49,8 @@ TEST_CASE("the cosine schedule telescopes to the closed form where beta is not c
           "[sampler]") {
   const auto ab = sampler::cosine_alpha_bar(1000);
   REQUIRE(ab.size() == 1000);
-  for (int t : {0, 1, 250, 500, 900}) CHECK(ab[t] == Approx(f((t + 1) / 1000.0) / f(0)).epsilon(1e-9));
+  for (int t : {0, 1, 250, 500, 900})
+    CHECK(ab[t] == Approx(f((t + 1) / 1000.0) / f(0)).epsilon(1e-9));
   for (int t = 1; t < 1000; ++t) CHECK(ab[t] < ab[t - 1]);
   CHECK(ab.back() > 0);
 }
@@ -70,22 +71,21 @@ TEST_CASE("DDIM iterations: last step is clean, eta scales sigma, the update is 
       INFO("eta " << eta << " iteration " << it.index);
       CHECK(it.noise_stream == n + 1);
       const double ab = it.alpha_bar_t, abp = it.alpha_bar_prev;
-      const double sigma = it.index > 0 ? eta * std::sqrt((1 - abp) / (1 - ab)) *
-                                              std::sqrt(1 - ab / abp)
-                                        : 0.0;
+      const double sigma =
+          it.index > 0 ? eta * std::sqrt((1 - abp) / (1 - ab)) * std::sqrt(1 - ab / abp) : 0.0;
       CHECK(c.sigma == Approx(sigma).margin(1e-12));
       // docs/sampling.md's update, written out, against the coefficients the device uses.
       const double x0 = 0.3, xt = -0.7, z = 0.4;
       const double eps = (xt / std::sqrt(ab) - x0) / std::sqrt(1 / ab - 1);
-      const double want = std::sqrt(abp) * x0 + std::sqrt(1 - abp - sigma * sigma) * eps + sigma * z;
+      const double want =
+          std::sqrt(abp) * x0 + std::sqrt(1 - abp - sigma * sigma) * eps + sigma * z;
       CHECK(c.c_x0 * x0 + c.c_xt * xt + c.sigma * z == Approx(want).margin(1e-12));
     }
   }
   CHECK_THROWS_AS(sampler::ddim_plan(1000, 5, -1.0), InputError);
 }
 
-TEST_CASE("Double-Take plans windows per utterance and hands shake only inside one",
-          "[sampler]") {
+TEST_CASE("Double-Take plans windows per utterance and hands shake only inside one", "[sampler]") {
   const int W = 196, H = 30;
   CHECK(sampler::windows_for(1, W, H) == 1);
   CHECK(sampler::windows_for(30, W, H) == 1);

@@ -48,7 +48,7 @@ TEST_CASE("the JMI plan crops tags to windows and orders them by s*", "[jmi]") {
   CHECK(seg(2, ops::kSegClipFrame) == 16);
   CHECK(seg(3, ops::kSegLocalStart) == 4);
   CHECK(seg(3, ops::kSegClipRow) == 40);  // clip5 follows clip40's 40 rows
-  CHECK(plan.lambda == 0.5f);  // the request's, once: not a segment field
+  CHECK(plan.lambda == 0.5f);             // the request's, once: not a segment field
   CHECK(ops::kJmiSegmentInts == 7);
   CHECK(plan.runs == std::vector<std::int32_t>{96, 102});  // joint 16's six channels
   CHECK(seg(3, ops::kSegRunBegin) == 0);

@@ -14,7 +14,7 @@ packages=(
   espeak-ng
   python3-scipy
   libopenblas0-pthread
-  clang-14 libclang-rt-14-dev sox
+  clang-14 libclang-rt-14-dev clang-format-14 sox
   openmpi-bin libopenmpi-dev
   python3-pytest ninja-build
   libcairo2-dev ffmpeg libtinygltf-dev libjs-three fonts-dejavu-core chromium blender python3-pil

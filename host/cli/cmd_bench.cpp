@@ -52,9 +52,9 @@ void add_bench_command(CLI::App& app) {
                                   "measurement per entry")
                       ->delimiter(',')
                       ->capture_default_str();
-  auto* seconds =
-      cmd->add_option("--seconds", o->bench.seconds, "Instead of --windows: this many seconds of speech")
-          ->excludes(windows);
+  auto* seconds = cmd->add_option("--seconds", o->bench.seconds,
+                                  "Instead of --windows: this many seconds of speech")
+                      ->excludes(windows);
   cmd->add_option("--jmi-tags", o->bench.jmi_tags,
                   "Also measure every run with N gesture tags, interleaved, and report the "
                   "ratio (0: no tags)")

@@ -29,8 +29,7 @@ void add_forward_command(CLI::App& app) {
     const model::Denoiser denoiser(ctx, model);
     const auto x0 = model::forward(denoiser, inputs);
     io::NpzWriter out;
-    out.add("x0", io::NpyArray::from_float32({std::size_t(inputs.batch),
-                                              std::size_t(inputs.frames),
+    out.add("x0", io::NpyArray::from_float32({std::size_t(inputs.batch), std::size_t(inputs.frames),
                                               std::size_t(model.config.feature_dim)},
                                              x0));
     out.write(o->out);

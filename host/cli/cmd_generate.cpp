@@ -66,9 +66,8 @@ void run(Options& o) {
   }
   o.gen.mode = sampler::parse_jmi_mode(o.mode);
   if (scaled_requested(o.device, o.shard, o.resume))
-    return run_generate_scaled({o.model, o.out_dir, o.device, o.shard, o.smplx_model, o.resume,
-                                o.quiet, o.gen},
-                               files);
+    return run_generate_scaled(
+        {o.model, o.out_dir, o.device, o.shard, o.smplx_model, o.resume, o.quiet, o.gen}, files);
   pipeline::check_output_paths(files);
 
   Progress progress(o.quiet);
@@ -78,7 +77,8 @@ void run(Options& o) {
   const motion::RestSkeleton skeleton = io::rest_skeleton_or_neutral(o.smplx_model);
   const cl::DeviceInfo dev = cl::select_device(o.device);
   if (model.untrained)
-    progress.note("model " + o.model + " is UNTRAINED (random weights): the motion shows the "
+    progress.note("model " + o.model +
+                  " is UNTRAINED (random weights): the motion shows the "
                   "pipeline working, not learned gestures");
   progress.note("device " + dev.name + "; " + std::to_string(files.size()) + " utterance(s), " +
                 std::to_string(o.gen.steps) + " steps");
@@ -88,14 +88,15 @@ void run(Options& o) {
       pipe.run(prepared.request, [&progress](int d, int t) { progress(d, t); });
   pipeline::RunInfo info{o.model, dev.name, model.untrained, o.gen};
   const auto written = pipeline::write_outputs(prepared, result, skeleton, info);
-  std::printf("generated %d frames in %d window(s), %d steps, in %.2f s on %s%s\n",
-              [&] {
-                int n = 0;
-                for (const auto& u : prepared.request.utterances) n += u.frames;
-                return n;
-              }(),
-              result.windows_count, result.steps, result.timings.total(), dev.name.c_str(),
-              model.untrained ? " (untrained model)" : "");
+  std::printf(
+      "generated %d frames in %d window(s), %d steps, in %.2f s on %s%s\n",
+      [&] {
+        int n = 0;
+        for (const auto& u : prepared.request.utterances) n += u.frames;
+        return n;
+      }(),
+      result.windows_count, result.steps, result.timings.total(), dev.name.c_str(),
+      model.untrained ? " (untrained model)" : "");
   for (const auto& path : written) std::printf("wrote %s\n", path.c_str());
 }
 
@@ -103,9 +104,11 @@ void run(Options& o) {
 
 void add_generate_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("generate", "Speech → SMPL-X gestures, with JMI gesture injection");
+  auto* cmd =
+      app.add_subcommand("generate", "Speech → SMPL-X gestures, with JMI gesture injection");
   cmd->add_option("--model,-m", o->model, "ONNX model")->required();
-  cmd->add_option("--audio", o->one.audio, "Speech audio (WAV/AIFF/FLAC/Ogg Vorbis, any rate and channels)");
+  cmd->add_option("--audio", o->one.audio,
+                  "Speech audio (WAV/AIFF/FLAC/Ogg Vorbis, any rate and channels)");
   cmd->add_option("--words", o->one.words, "Word timings: Praat TextGrid or Whisper-style JSON");
   cmd->add_option("--tags", o->one.tags, "Gesture tags JSON ([{\"gesture\", \"word\"|\"time\"}])");
   cmd->add_option("--tagged-transcript", o->one.tagged_transcript,
@@ -115,7 +118,8 @@ void add_generate_command(CLI::App& app) {
                   ".npy [d_global] sentence embedding (default: zeros)");
   cmd->add_option("--out,-o", o->one.out, "BEAT2 .npz to write (a .json summary goes beside it)");
   cmd->add_option("--bvh", o->one.bvh, "Also write a BVH for Blender");
-  cmd->add_option("--gltf", o->one.gltf, "Also write a glTF 2.0 binary (.glb): skeleton + animation");
+  cmd->add_option("--gltf", o->one.gltf,
+                  "Also write a glTF 2.0 binary (.glb): skeleton + animation");
   cmd->add_option("--manifest", o->manifest, "JSON-lines batch: one utterance per line");
   cmd->add_option("--out-dir", o->out_dir, "Output folder for --manifest");
   // Defaults are printed from the variables (capture_default_str), never written twice.

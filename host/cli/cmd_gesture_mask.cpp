@@ -29,7 +29,9 @@ void run(const Options& o) {
     for (int j = 0; j < motion::kJoints; ++j) {
       variance[names[j]] = mask.variance[j];
       if (mask.active[j])
-        active.push_back({{"joint", names[j]}, {"index", j}, {"variance", mask.variance[j]},
+        active.push_back({{"joint", names[j]},
+                          {"index", j},
+                          {"variance", mask.variance[j]},
                           {"ancestor_only", mask.as_ancestor[j]}});
     }
     const nlohmann::json out = {{"clip", o.clip},
@@ -45,20 +47,25 @@ void run(const Options& o) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::printf("%s: %d frames at %d FPS (from %d at %g FPS); %d active joints (rho %g, v_min %g, parent depth %d)\n",
-              o.clip.c_str(), clip.n_frames, motion::kFps, clip.source_frames, clip.source_fps, mask.count(),
-              o.params.rho, o.params.v_min, o.params.parent_depth);
+  std::printf(
+      "%s: %d frames at %d FPS (from %d at %g FPS); %d active joints (rho %g, v_min %g, parent "
+      "depth %d)\n",
+      o.clip.c_str(), clip.n_frames, motion::kFps, clip.source_frames, clip.source_fps,
+      mask.count(), o.params.rho, o.params.v_min, o.params.parent_depth);
   for (int j = 0; j < motion::kJoints; ++j)
     if (mask.active[j])
-      std::printf("  %-18s %.6g%s\n", names[j], mask.variance[j], mask.as_ancestor[j] ? "  (parent of an active joint)" : "");
+      std::printf("  %-18s %.6g%s\n", names[j], mask.variance[j],
+                  mask.as_ancestor[j] ? "  (parent of an active joint)" : "");
 }
 
 }  // namespace
 
 void add_gesture_mask_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("gesture-mask", "Show the active-joint mask JMI computes for a gesture clip");
-  cmd->add_option("clip", o->clip, "SMPL-X clip (.npz with poses [T,165] and mocap_frame_rate)")->required();
+  auto* cmd = app.add_subcommand("gesture-mask",
+                                 "Show the active-joint mask JMI computes for a gesture clip");
+  cmd->add_option("clip", o->clip, "SMPL-X clip (.npz with poses [T,165] and mocap_frame_rate)")
+      ->required();
   cmd->add_option("--rho", o->params.rho, "Active when the variance is at least rho x the largest")
       ->capture_default_str();
   cmd->add_option("--vmin", o->params.v_min, "... and at least this")->capture_default_str();

@@ -13,25 +13,37 @@ namespace {
 using model_io::Model;
 
 nlohmann::json config_json(const model_io::Config& c) {
-  return {{"d_motion", c.d_motion},       {"d_audio", c.d_audio},
-          {"d_text", c.d_text},           {"d_model", c.d_model},
-          {"n_layers", c.n_layers},       {"n_heads", c.n_heads},
-          {"d_ff", c.d_ff},               {"d_global", c.d_global},
-          {"vocab_size", c.vocab_size},   {"window", c.window},
-          {"overlap", c.overlap},         {"audio_sample_rate", c.audio_sample_rate},
+  return {{"d_motion", c.d_motion},
+          {"d_audio", c.d_audio},
+          {"d_text", c.d_text},
+          {"d_model", c.d_model},
+          {"n_layers", c.n_layers},
+          {"n_heads", c.n_heads},
+          {"d_ff", c.d_ff},
+          {"d_global", c.d_global},
+          {"vocab_size", c.vocab_size},
+          {"window", c.window},
+          {"overlap", c.overlap},
+          {"audio_sample_rate", c.audio_sample_rate},
           {"samples_per_frame", c.samples_per_frame},
           {"diffusion_steps", c.diffusion_steps},
           {"noise_schedule", c.noise_schedule},
-          {"feature_dim", c.feature_dim}, {"n_joints", c.n_joints},
-          {"fps", c.fps},                 {"pe_rows", c.pe_rows},
+          {"feature_dim", c.feature_dim},
+          {"n_joints", c.n_joints},
+          {"fps", c.fps},
+          {"pe_rows", c.pe_rows},
           {"layer_norm_eps", c.layer_norm_eps}};
 }
 
 nlohmann::json to_json(const Model& m) {
   nlohmann::json convs = nlohmann::json::array();
   for (const auto& L : m.audio_convs)
-    convs.push_back({{"in_channels", L.in_channels}, {"out_channels", L.out_channels}, {"kernel", L.kernel},
-                     {"stride", L.stride}, {"pad", L.pad}, {"silu_after", L.silu_after}});
+    convs.push_back({{"in_channels", L.in_channels},
+                     {"out_channels", L.out_channels},
+                     {"kernel", L.kernel},
+                     {"stride", L.stride},
+                     {"pad", L.pad},
+                     {"silu_after", L.silu_after}});
   return {{"path", m.path},
           {"file_bytes", m.file_bytes},
           {"untrained", m.untrained},
@@ -44,8 +56,8 @@ nlohmann::json to_json(const Model& m) {
 
 std::string conv_line(const model_io::ConvLayer& L) {
   std::ostringstream s;
-  s << L.in_channels << "->" << L.out_channels << " k" << L.kernel << " s" << L.stride << " p" << L.pad
-    << (L.silu_after ? " +SiLU" : "");
+  s << L.in_channels << "->" << L.out_channels << " k" << L.kernel << " s" << L.stride << " p"
+    << L.pad << (L.silu_after ? " +SiLU" : "");
   return s.str();
 }
 
@@ -63,25 +75,27 @@ void print_text(const Model& m) {
             << "tensors       " << m.tensor_count() << "\n"
             << "parameters    " << m.parameter_count() << "\n"
             << "vocabulary    " << m.vocab.size() << " words\n"
-            << "widths        d_motion " << c.d_motion << ", d_audio " << c.d_audio << ", d_text " << c.d_text
-            << ", d_model " << c.d_model << ", d_global " << c.d_global << "\n"
-            << "encoder       " << c.n_layers << " post-LN layers, " << c.n_heads << " heads, d_ff " << c.d_ff
-            << ", eps " << c.layer_norm_eps << "\n"
-            << "windows       W " << c.window << ", H " << c.overlap << " frames at " << c.fps << " fps\n"
+            << "widths        d_motion " << c.d_motion << ", d_audio " << c.d_audio << ", d_text "
+            << c.d_text << ", d_model " << c.d_model << ", d_global " << c.d_global << "\n"
+            << "encoder       " << c.n_layers << " post-LN layers, " << c.n_heads << " heads, d_ff "
+            << c.d_ff << ", eps " << c.layer_norm_eps << "\n"
+            << "windows       W " << c.window << ", H " << c.overlap << " frames at " << c.fps
+            << " fps\n"
             << "audio         " << c.audio_sample_rate << " Hz, S = " << c.samples_per_frame
             << " samples per frame\n"
-            << "diffusion     T " << c.diffusion_steps << ", " << c.noise_schedule << " schedule, pe rows "
-            << c.pe_rows << "\n"
+            << "diffusion     T " << c.diffusion_steps << ", " << c.noise_schedule
+            << " schedule, pe rows " << c.pe_rows << "\n"
             << "features      C " << c.feature_dim << " (" << c.n_joints << " joints)\n";
   for (std::size_t i = 0; i < m.audio_convs.size(); ++i)
-    std::cout << (i == 0 ? "audio convs   " : "              ") << "#" << i << " " << conv_line(m.audio_convs[i])
-              << "\n";
+    std::cout << (i == 0 ? "audio convs   " : "              ") << "#" << i << " "
+              << conv_line(m.audio_convs[i]) << "\n";
 }
 
 }  // namespace
 
 void add_inspect_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("inspect", "Validate a model file and show its config, tensors and conv stack");
+  auto* cmd = app.add_subcommand(
+      "inspect", "Validate a model file and show its config, tensors and conv stack");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   cmd->add_option("model", *path, "The .onnx model")->required();

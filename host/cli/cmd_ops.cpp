@@ -92,11 +92,16 @@ void run_perf(const OpsOptions& o) {
     const double copy_s = memory_bound ? ops::time_copy_of(ctx, c.bytes, o.min_seconds) : 0;
     const double of_copy = memory_bound ? copy_s / t.median_seconds : 0;
     if (o.json) {
-      nlohmann::json r = {{"op", c.op},           {"shape", c.shape},
-                          {"seconds", t.median_seconds}, {"min_seconds", t.min_seconds},
-                          {"max_seconds", t.max_seconds}, {"repeats", t.repeats},
-                          {"gflops", gflops},     {"gbps", gbps},
-                          {"peak_gflops", peak.gflops}, {"peak_gbps", peak.gbps},
+      nlohmann::json r = {{"op", c.op},
+                          {"shape", c.shape},
+                          {"seconds", t.median_seconds},
+                          {"min_seconds", t.min_seconds},
+                          {"max_seconds", t.max_seconds},
+                          {"repeats", t.repeats},
+                          {"gflops", gflops},
+                          {"gbps", gbps},
+                          {"peak_gflops", peak.gflops},
+                          {"peak_gbps", peak.gbps},
                           {"fraction_of_peak", fraction}};
       if (memory_bound) {
         r["same_bytes_copy_seconds"] = copy_s;
@@ -109,9 +114,10 @@ void run_perf(const OpsOptions& o) {
       std::printf("%-14s %-44s %10.3f ms %8.1f GFLOP/s %5.1f%% of peak\n", c.op.c_str(),
                   c.shape.c_str(), t.median_seconds * 1e3, gflops, 100 * fraction);
     } else {
-      std::printf("%-14s %-44s %10.3f ms %8.1f GB/s    %5.1f%% of copy  %5.1f%% of same-bytes copy\n",
-                  c.op.c_str(), c.shape.c_str(), t.median_seconds * 1e3, gbps, 100 * fraction,
-                  100 * of_copy);
+      std::printf(
+          "%-14s %-44s %10.3f ms %8.1f GB/s    %5.1f%% of copy  %5.1f%% of same-bytes copy\n",
+          c.op.c_str(), c.shape.c_str(), t.median_seconds * 1e3, gbps, 100 * fraction,
+          100 * of_copy);
     }
     if (!o.json && c.tuned_choice)
       std::printf("%-14s tuner picks: %s\n", "", c.tuned_choice(ctx).c_str());

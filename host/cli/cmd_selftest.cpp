@@ -14,12 +14,11 @@ void add_selftest_command(CLI::App& app) {
   add_device_option(*cmd, *spec);
   cmd->callback([spec] {
     const cl::DeviceInfo dev = cl::select_device(*spec);
-    std::cout << "device: [" << dev.index << "] " << dev.name << " (" << dev.platform_name
-              << ", " << dev.type_name() << ")\n";
+    std::cout << "device: [" << dev.index << "] " << dev.name << " (" << dev.platform_name << ", "
+              << dev.type_name() << ")\n";
     cl::Context ctx(dev);
-    const auto r = cl::run_selftest(ctx, [](const std::string& name) {
-      std::cout << "  built " << name << "\n";
-    });
+    const auto r = cl::run_selftest(
+        ctx, [](const std::string& name) { std::cout << "  built " << name << "\n"; });
     std::cout << "kernels built: " << r.sources_built << "\n"
               << "check kernel max |error|: " << r.max_abs_error << "\n"
               << (r.passed ? "selftest passed" : "selftest FAILED") << "\n";

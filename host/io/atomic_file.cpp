@@ -49,14 +49,16 @@ std::unique_ptr<TempFile> stage(const std::string& path, std::string_view bytes)
 
   auto tmp = std::make_unique<TempFile>();
   tmp->fd = ::mkstemp(name.data());
-  if (tmp->fd < 0) throw InputError(path + ": cannot write in " + folder.string() + ": " + errno_text());
+  if (tmp->fd < 0)
+    throw InputError(path + ": cannot write in " + folder.string() + ": " + errno_text());
   tmp->path = name.data();
   ::fchmod(tmp->fd, default_mode());  // mkstemp makes 0600; outputs are ordinary files
 
   for (std::size_t done = 0; done < bytes.size();) {
     const ssize_t n = ::write(tmp->fd, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw RuntimeError(path + ": write failed: " + (n < 0 ? errno_text() : "no progress"));
+    if (n <= 0)
+      throw RuntimeError(path + ": write failed: " + (n < 0 ? errno_text() : "no progress"));
     done += static_cast<std::size_t>(n);
   }
   if (::fsync(tmp->fd) != 0) throw RuntimeError(path + ": flush to disk failed: " + errno_text());
@@ -92,7 +94,8 @@ void AtomicFileSet::add(const std::string& path, std::string_view bytes) {
 }
 
 void AtomicFileSet::commit() {
-  for (std::size_t i = 0; i < staged_.size(); ++i) ::sigcl::io::commit(*staged_[i]->file, paths_[i]);
+  for (std::size_t i = 0; i < staged_.size(); ++i)
+    ::sigcl::io::commit(*staged_[i]->file, paths_[i]);
 }
 
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& produce) {

@@ -25,19 +25,25 @@ sf_count_t mem_seek(sf_count_t off, int whence, void* u) {
   auto* m = static_cast<MemoryStream*>(u);
   return m->seek(off, whence) ? m->pos : -1;
 }
-sf_count_t mem_read(void* dst, sf_count_t n, void* u) { return static_cast<MemoryStream*>(u)->read(dst, n); }
+sf_count_t mem_read(void* dst, sf_count_t n, void* u) {
+  return static_cast<MemoryStream*>(u)->read(dst, n);
+}
 sf_count_t mem_write(const void*, sf_count_t, void*) { return 0; }
 
 // Sample encodings libsndfile decodes for sigcl: PCM, float and the two G.711 laws (FLAC reports
 // PCM). ADPCM, GSM, MPEG and the rest stay refused.
 bool accepted_samples(int format) {
   switch (format & SF_FORMAT_SUBMASK) {
-    case SF_FORMAT_PCM_S8: case SF_FORMAT_PCM_16: case SF_FORMAT_PCM_24: case SF_FORMAT_PCM_32:
-    case SF_FORMAT_PCM_U8: case SF_FORMAT_FLOAT: case SF_FORMAT_DOUBLE: case SF_FORMAT_ULAW:
-    case SF_FORMAT_ALAW:
-      return true;
-    default:
-      return false;
+    case SF_FORMAT_PCM_S8:
+    case SF_FORMAT_PCM_16:
+    case SF_FORMAT_PCM_24:
+    case SF_FORMAT_PCM_32:
+    case SF_FORMAT_PCM_U8:
+    case SF_FORMAT_FLOAT:
+    case SF_FORMAT_DOUBLE:
+    case SF_FORMAT_ULAW:
+    case SF_FORMAT_ALAW: return true;
+    default: return false;
   }
 }
 
@@ -48,19 +54,25 @@ class SndfileSource final : public AudioSource {
       : mem_{file.bytes.data(), static_cast<std::int64_t>(file.bytes.size()), 0},
         vio_{mem_length, mem_seek, mem_read, mem_write, mem_tell},
         sf_(sf_open_virtual(&vio_, SFM_READ, &info_, &mem_), &sf_close) {
-    if (!sf_) fail_input(origin, std::string("not a readable audio file (") + file.kind + "): " + sf_strerror(nullptr));
+    if (!sf_)
+      fail_input(origin, std::string("not a readable audio file (") + file.kind +
+                             "): " + sf_strerror(nullptr));
     if (!accepted_samples(info_.format)) {
       char hex[16];
       std::snprintf(hex, sizeof hex, "%04x", info_.format & SF_FORMAT_SUBMASK);
-      fail_input(origin, std::string("the ") + file.kind + " file holds compressed samples (format 0x" + hex +
-                             "); sigcl reads PCM, float, u-law or A-law samples: convert it, e.g. ffmpeg -i in.wav "
+      fail_input(origin, std::string("the ") + file.kind +
+                             " file holds compressed samples (format 0x" + hex +
+                             "); sigcl reads PCM, float, u-law or A-law samples: convert it, e.g. "
+                             "ffmpeg -i in.wav "
                              "-c:a pcm_s16le out.wav");
     }
     channels = info_.channels;
     rate = info_.samplerate;
     frames = info_.frames;
   }
-  std::int64_t read(float* interleaved, std::int64_t n) override { return sf_readf_float(sf_.get(), interleaved, n); }
+  std::int64_t read(float* interleaved, std::int64_t n) override {
+    return sf_readf_float(sf_.get(), interleaved, n);
+  }
   std::string error() override {
     return sf_error(sf_.get()) == SF_ERR_NO_ERROR ? std::string() : sf_strerror(sf_.get());
   }
@@ -98,8 +110,8 @@ std::vector<float> resample_audio(const std::vector<float>& in, int from_rate, i
   std::size_t done = 0;
   const soxr_io_spec_t io = soxr_io_spec(SOXR_FLOAT32_I, SOXR_FLOAT32_I);
   const soxr_quality_spec_t q = soxr_quality_spec(SOXR_HQ, 0);
-  const soxr_error_t err = soxr_oneshot(from_rate, to_rate, 1, in.data(), in.size(), nullptr, out.data(), out.size(),
-                                        &done, &io, &q, nullptr);
+  const soxr_error_t err = soxr_oneshot(from_rate, to_rate, 1, in.data(), in.size(), nullptr,
+                                        out.data(), out.size(), &done, &io, &q, nullptr);
   if (err) throw RuntimeError(std::string("resampling failed: ") + err);
   out.resize(done);
   return out;
@@ -107,15 +119,19 @@ std::vector<float> resample_audio(const std::vector<float>& in, int from_rate, i
 
 Audio decode_audio(std::string_view bytes, const std::string& origin, int target_rate) {
   if (target_rate < 1) throw std::invalid_argument("decode_audio: target rate must be positive");
-  if (bytes.empty()) fail_input(origin, "empty file, expected audio (WAV, AIFF, FLAC or Ogg Vorbis)");
+  if (bytes.empty())
+    fail_input(origin, "empty file, expected audio (WAV, AIFF, FLAC or Ogg Vorbis)");
   const AudioContainer file = audio_container(bytes, origin);
-  std::unique_ptr<AudioSource> source = std::string_view(file.kind) == "Ogg"
-                                            ? open_ogg_vorbis(file.bytes, origin)
-                                            : std::unique_ptr<AudioSource>(new SndfileSource(file, origin));
+  std::unique_ptr<AudioSource> source =
+      std::string_view(file.kind) == "Ogg"
+          ? open_ogg_vorbis(file.bytes, origin)
+          : std::unique_ptr<AudioSource>(new SndfileSource(file, origin));
   if (source->channels < 1 || source->channels > kMaxAudioChannels)
-    fail_input(origin, std::to_string(source->channels) + " channels, expected 1.." + std::to_string(kMaxAudioChannels));
+    fail_input(origin, std::to_string(source->channels) + " channels, expected 1.." +
+                           std::to_string(kMaxAudioChannels));
   if (source->rate < 1 || source->rate > kMaxAudioRate)
-    fail_input(origin, "sample rate " + std::to_string(source->rate) + " Hz is outside 1.." + std::to_string(kMaxAudioRate));
+    fail_input(origin, "sample rate " + std::to_string(source->rate) + " Hz is outside 1.." +
+                           std::to_string(kMaxAudioRate));
   const int channels = static_cast<int>(source->channels), rate = static_cast<int>(source->rate);
   const std::int64_t frames = source->frames;
   if (frames <= 0) fail_input(origin, "holds no audio samples");
@@ -125,7 +141,8 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
                            std::to_string(static_cast<int>(kMaxAudioSeconds)) + " s");
   if (frames > kMaxDecodedAudioSamples)
     fail_input(origin, std::to_string(frames) + " samples per channel at " + std::to_string(rate) +
-                           " Hz, more than the limit of " + std::to_string(kMaxDecodedAudioSamples) +
+                           " Hz, more than the limit of " +
+                           std::to_string(kMaxDecodedAudioSamples) +
                            " (resample it to a lower rate first)");
 
   Audio a;
@@ -133,7 +150,8 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
   a.source_channels = channels;
   a.source_frames = frames;
   std::vector<float> mono;
-  mono.reserve(static_cast<std::size_t>(std::min<std::int64_t>(frames, 1 << 20)));  // grows with the data
+  mono.reserve(
+      static_cast<std::size_t>(std::min<std::int64_t>(frames, 1 << 20)));  // grows with the data
   std::vector<float> chunk(static_cast<std::size_t>(4096) * channels);
   std::int64_t got = 0;
   while (got < frames) {
@@ -144,9 +162,10 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
       for (int c = 0; c < channels; ++c) {
         const float v = chunk[static_cast<std::size_t>(i) * channels + c];
         if (!(std::fabs(v) <= kMaxSampleMagnitude))  // NaN fails this too
-          fail_input(origin, "sample " + std::to_string(got + i) + " (channel " + std::to_string(c) + ") is " +
-                                 number_text(v) +
-                                 (std::isfinite(v) ? ", outside the limit of +-" + number_text(kMaxSampleMagnitude) +
+          fail_input(origin, "sample " + std::to_string(got + i) + " (channel " +
+                                 std::to_string(c) + ") is " + number_text(v) +
+                                 (std::isfinite(v) ? ", outside the limit of +-" +
+                                                         number_text(kMaxSampleMagnitude) +
                                                          " (full scale is +-1)"
                                                    : std::string(", expected a finite value")));
         sum += v;
@@ -165,7 +184,8 @@ Audio decode_audio(std::string_view bytes, const std::string& origin, int target
   a.samples = resample_audio(mono, rate, target_rate);
   if (a.samples.empty())
     fail_input(origin, std::to_string(frames) + " samples at " + std::to_string(rate) +
-                           " Hz are shorter than one sample at the model's " + std::to_string(target_rate) + " Hz");
+                           " Hz are shorter than one sample at the model's " +
+                           std::to_string(target_rate) + " Hz");
   return a;
 }
 

@@ -12,7 +12,7 @@
 
 namespace sigcl::io {
 
-constexpr double kMaxAudioSeconds = 3600;      // one hour of speech per file
+constexpr double kMaxAudioSeconds = 3600;  // one hour of speech per file
 constexpr int kMaxAudioChannels = 64;
 constexpr int kMaxAudioRate = 768000;
 // What decoding may hold in memory before resampling: 2^28 mono samples (1 GiB of float), an

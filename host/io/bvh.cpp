@@ -28,26 +28,32 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-void write_joint(std::ostream& out, const motion::RestSkeleton& sk, const std::vector<std::vector<int>>& kids,
-                 int j, int depth, std::vector<int>& order) {
+void write_joint(std::ostream& out, const motion::RestSkeleton& sk,
+                 const std::vector<std::vector<int>>& kids, int j, int depth,
+                 std::vector<int>& order) {
   const std::string pad(2 * depth, ' ');
   const int p = motion::joint_parents()[j];
-  const Vec3 off = p < 0 ? Vec3{0, 0, 0}
-                         : Vec3{sk.joints[j][0] - sk.joints[p][0], sk.joints[j][1] - sk.joints[p][1],
-                                sk.joints[j][2] - sk.joints[p][2]};
+  const Vec3 off = p < 0
+                       ? Vec3{0, 0, 0}
+                       : Vec3{sk.joints[j][0] - sk.joints[p][0], sk.joints[j][1] - sk.joints[p][1],
+                              sk.joints[j][2] - sk.joints[p][2]};
   out << pad << (p < 0 ? "ROOT " : "JOINT ") << motion::joint_names()[j] << "\n" << pad << "{\n";
-  out << pad << "  OFFSET " << fmt("%.6f", off[0]) << " " << fmt("%.6f", off[1]) << " " << fmt("%.6f", off[2]) << "\n";
-  out << pad << (p < 0 ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
-                       : "  CHANNELS 3 Zrotation Yrotation Xrotation\n");
+  out << pad << "  OFFSET " << fmt("%.6f", off[0]) << " " << fmt("%.6f", off[1]) << " "
+      << fmt("%.6f", off[2]) << "\n";
+  out << pad
+      << (p < 0 ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+                : "  CHANNELS 3 Zrotation Yrotation Xrotation\n");
   order.push_back(j);
   for (int c : kids[j]) write_joint(out, sk, kids, c, depth + 1, order);
   if (kids[j].empty()) {
     // A leaf's end continues its bone by half its length (a fixed stub for the root's children
     // would point anywhere); Blender draws the last bone towards it.
     const Vec3 tip{0.5 * off[0], 0.5 * off[1], 0.5 * off[2]};
-    out << pad << "  End Site\n" << pad << "  {\n"
-        << pad << "    OFFSET " << fmt("%.6f", tip[0]) << " " << fmt("%.6f", tip[1]) << " " << fmt("%.6f", tip[2])
-        << "\n" << pad << "  }\n";
+    out << pad << "  End Site\n"
+        << pad << "  {\n"
+        << pad << "    OFFSET " << fmt("%.6f", tip[0]) << " " << fmt("%.6f", tip[1]) << " "
+        << fmt("%.6f", tip[2]) << "\n"
+        << pad << "  }\n";
   }
   out << pad << "}\n";
 }
@@ -91,7 +97,8 @@ struct Tokens {
 };
 
 void parse_joint(Tokens& tk, BvhFile& f, int parent) {
-  if (f.joints.size() >= kMaxBvhJoints) tk.fail("more than " + std::to_string(kMaxBvhJoints) + " joints");
+  if (f.joints.size() >= kMaxBvhJoints)
+    tk.fail("more than " + std::to_string(kMaxBvhJoints) + " joints");
   BvhJoint j;
   j.name = tk.next("a joint name");
   j.parent = parent;
@@ -101,7 +108,8 @@ void parse_joint(Tokens& tk, BvhFile& f, int parent) {
   tk.expect("CHANNELS");
   const double n = tk.number("a channel count");
   if (n != std::floor(n) || n < 0 || n > 6) tk.fail("channel count must be 0..6");
-  static const char* kValid[] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+  static const char* kValid[] = {"Xposition", "Yposition", "Zposition",
+                                 "Xrotation", "Yrotation", "Zrotation"};
   for (int c = 0; c < static_cast<int>(n); ++c) {
     const std::string& ch = tk.next("a channel name");
     bool ok = false;
@@ -141,7 +149,8 @@ Mat3 bvh_zyx_to_matrix(double z_deg, double y_deg, double x_deg) {
 }
 
 Vec3 matrix_to_bvh_zyx(const Mat3& r) {
-  // R = Rz·Ry·Rx: R20 = −sin y, R21 = cos y sin x, R22 = cos y cos x, R10 = sin z cos y, R00 = cos z cos y.
+  // R = Rz·Ry·Rx: R20 = −sin y, R21 = cos y sin x, R22 = cos y cos x, R10 = sin z cos y, R00 = cos
+  // z cos y.
   const double sy = std::max(-1.0, std::min(1.0, -r[6]));
   const double y = std::asin(sy);
   double x, z;
@@ -183,7 +192,8 @@ std::string format_bvh(const motion::RestSkeleton& sk, const motion::PoseTrack& 
   return out.str();
 }
 
-void write_bvh(const std::string& path, const motion::RestSkeleton& sk, const motion::PoseTrack& m, double fps) {
+void write_bvh(const std::string& path, const motion::RestSkeleton& sk, const motion::PoseTrack& m,
+               double fps) {
   write_file_atomic(path, format_bvh(sk, m, fps));
 }
 
@@ -211,8 +221,10 @@ BvhFile parse_bvh(const std::string& text, const std::string& origin) {
   tk.expect("MOTION");
   tk.expect("Frames:");
   const double frames = tk.number("the frame count");
-  if (frames < 0 || frames != std::floor(frames) || frames * std::max(1, f.channel_count) > kMaxBvhValues)
-    tk.fail("frame count must be a whole number with at most " + std::to_string(kMaxBvhValues) + " values");
+  if (frames < 0 || frames != std::floor(frames) ||
+      frames * std::max(1, f.channel_count) > kMaxBvhValues)
+    tk.fail("frame count must be a whole number with at most " + std::to_string(kMaxBvhValues) +
+            " values");
   f.frames = static_cast<int>(frames);
   tk.expect("Frame");
   tk.expect("Time:");
@@ -222,8 +234,8 @@ BvhFile parse_bvh(const std::string& text, const std::string& origin) {
   f.values.reserve(n);
   for (std::size_t i = 0; i < n; ++i) f.values.push_back(tk.number("a channel value"));
   if (!tk.done())
-    tk.fail("extra values after " + std::to_string(f.frames) + " frames of " + std::to_string(f.channel_count) +
-            " channels");
+    tk.fail("extra values after " + std::to_string(f.frames) + " frames of " +
+            std::to_string(f.channel_count) + " channels");
   return f;
 }
 

@@ -23,24 +23,26 @@ constexpr std::size_t kMaxBvhJoints = 1024;
 constexpr std::size_t kMaxBvhValues = std::size_t(1) << 28;
 
 // The BVH text of `motion` (axis-angle poses [T, 165] + trans [T, 3]) at `fps`.
-std::string format_bvh(const motion::RestSkeleton& skeleton, const motion::PoseTrack& motion, double fps);
-void write_bvh(const std::string& path, const motion::RestSkeleton& skeleton, const motion::PoseTrack& motion,
+std::string format_bvh(const motion::RestSkeleton& skeleton, const motion::PoseTrack& motion,
+                       double fps);
+void write_bvh(const std::string& path, const motion::RestSkeleton& skeleton,
+               const motion::PoseTrack& motion,
                double fps);  // atomic
 
 struct BvhJoint {
   std::string name;
-  int parent = -1;                     // index into BvhFile::joints
+  int parent = -1;  // index into BvhFile::joints
   motion::Vec3 offset{};
-  std::vector<std::string> channels;   // e.g. "Zrotation"
+  std::vector<std::string> channels;  // e.g. "Zrotation"
   bool has_end_site = false;
 };
 
 struct BvhFile {
-  std::vector<BvhJoint> joints;        // in file order
+  std::vector<BvhJoint> joints;  // in file order
   int channel_count = 0;
   int frames = 0;
   double frame_time = 0;
-  std::vector<double> values;          // [frames, channel_count]
+  std::vector<double> values;  // [frames, channel_count]
 };
 
 BvhFile parse_bvh(const std::string& text, const std::string& origin);

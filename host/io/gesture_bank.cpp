@@ -19,7 +19,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
     std::swap(prev, cur);
   }
   return prev[b.size()];
@@ -27,9 +28,11 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 // `file` resolved under `folder`, refused when it is absolute, climbs out with "..", or is a
 // link leading outside: a bank is a self-contained folder a user may have downloaded.
-std::string resolve_inside(const std::string& folder, const std::string& file, const std::string& where) {
+std::string resolve_inside(const std::string& folder, const std::string& file,
+                           const std::string& where) {
   const fs::path rel(file);
-  if (file.empty() || rel.is_absolute()) fail_input(where, "expected a path relative to the bank folder, got " + io::quoted(file));
+  if (file.empty() || rel.is_absolute())
+    fail_input(where, "expected a path relative to the bank folder, got " + io::quoted(file));
   for (const auto& part : rel)
     if (part == "..") fail_input(where, "path " + io::quoted(file) + " leaves the bank folder");
   std::error_code ec;
@@ -38,7 +41,8 @@ std::string resolve_inside(const std::string& folder, const std::string& file, c
   const fs::path full = fs::weakly_canonical(fs::path(folder) / rel, ec);
   if (ec) fail_input(where, "cannot resolve " + io::quoted(file) + ": " + ec.message());
   const auto mismatch = std::mismatch(root.begin(), root.end(), full.begin(), full.end());
-  if (mismatch.first != root.end()) fail_input(where, "path " + io::quoted(file) + " leads outside the bank folder");
+  if (mismatch.first != root.end())
+    fail_input(where, "path " + io::quoted(file) + " leads outside the bank folder");
   return (fs::path(folder) / rel).string();
 }
 
@@ -69,7 +73,8 @@ std::vector<int> parse_joint_mask(const std::vector<std::string>& names, const s
         const std::size_t d = edit_distance(n, candidate);
         if (d < best_d) best_d = d, best = candidate;
       }
-      fail_input(where, "unknown joint " + io::quoted(n) + " (did you mean \"" + best + "\"? names as smplx's JOINT_NAMES)");
+      fail_input(where, "unknown joint " + io::quoted(n) + " (did you mean \"" + best +
+                            "\"? names as smplx's JOINT_NAMES)");
     }
     if (std::find(joints.begin(), joints.end(), j) == joints.end()) joints.push_back(j);
   }
@@ -94,10 +99,13 @@ GestureBank GestureBank::parse(const std::string& text, const std::string& folde
     g.name = e.at("name").as_string();
     g.file = e.at("file").as_string();
     const std::string where = origin + ": " + e.path();
-    if (gesture_key(g.id).empty() || gesture_key(g.name).empty()) fail_input(where, "id and name must not be empty");
+    if (gesture_key(g.id).empty() || gesture_key(g.name).empty())
+      fail_input(where, "id and name must not be empty");
     if (g.id.size() > kMaxGestureNameChars || g.name.size() > kMaxGestureNameChars)
-      fail_input(where, "id and name must be at most " + std::to_string(kMaxGestureNameChars) + " bytes");
-    if (g.file.find('\0') != std::string::npos) fail_input(where + ".file", "the path holds a NUL character");
+      fail_input(where,
+                 "id and name must be at most " + std::to_string(kMaxGestureNameChars) + " bytes");
+    if (g.file.find('\0') != std::string::npos)
+      fail_input(where + ".file", "the path holds a NUL character");
     g.path = resolve_inside(folder, g.file, where + ".file");
     if (e.has("mask")) {
       const JsonField m = e.at("mask");
@@ -107,8 +115,10 @@ GestureBank GestureBank::parse(const std::string& text, const std::string& folde
       if (names.empty()) fail_input(where + ".mask", "expected at least one joint name");
       g.mask = parse_joint_mask(names, where + ".mask");
     }
-    if (!ids.insert(gesture_key(g.id)).second) fail_input(where, "id " + io::quoted(g.id) + " appears twice");
-    if (!names.insert(gesture_key(g.name)).second) fail_input(where, "name " + io::quoted(g.name) + " appears twice");
+    if (!ids.insert(gesture_key(g.id)).second)
+      fail_input(where, "id " + io::quoted(g.id) + " appears twice");
+    if (!names.insert(gesture_key(g.name)).second)
+      fail_input(where, "name " + io::quoted(g.name) + " appears twice");
     bank.gestures_.push_back(std::move(g));
   }
   return bank;
@@ -116,7 +126,8 @@ GestureBank GestureBank::parse(const std::string& text, const std::string& folde
 
 GestureBank GestureBank::load(const std::string& folder) {
   std::error_code ec;
-  if (!fs::is_directory(folder, ec)) fail_input(folder, "expected a gesture bank folder (with bank.json)");
+  if (!fs::is_directory(folder, ec))
+    fail_input(folder, "expected a gesture bank folder (with bank.json)");
   return parse(read_input_file((fs::path(folder) / "bank.json").string(), kMaxJsonBytes), folder);
 }
 
@@ -137,13 +148,15 @@ const Gesture& GestureBank::find(const std::string& query, const std::string& wh
   }
   std::vector<std::pair<std::size_t, std::string>> near;
   for (const auto& g : gestures_) {
-    const std::size_t d = std::min({edit_distance(q, gesture_key(g.name)), edit_distance(q, gesture_key(g.id)),
-                                    edit_distance(q, gesture_key(g.id + " " + g.name))});
+    const std::size_t d =
+        std::min({edit_distance(q, gesture_key(g.name)), edit_distance(q, gesture_key(g.id)),
+                  edit_distance(q, gesture_key(g.id + " " + g.name))});
     near.emplace_back(d, g.id + " " + g.name);
   }
   std::sort(near.begin(), near.end());
   std::string list;
-  for (std::size_t i = 0; i < near.size() && i < 3; ++i) list += (i ? ", " : "") + io::quoted(near[i].second);
+  for (std::size_t i = 0; i < near.size() && i < 3; ++i)
+    list += (i ? ", " : "") + io::quoted(near[i].second);
   fail_input(where, "unknown gesture " + io::quoted(query) + " in bank " + folder_ +
                         (list.empty() ? " (the bank is empty)" : "; closest: " + list));
 }

@@ -20,9 +20,9 @@ constexpr std::size_t kMaxGestureNameChars = 200;
 struct Gesture {
   std::string id;
   std::string name;
-  std::string file;                        // as written in bank.json
-  std::string path;                        // resolved, inside the bank folder
-  std::optional<std::vector<int>> mask;    // joint indices, when bank.json gives a mask
+  std::string file;                      // as written in bank.json
+  std::string path;                      // resolved, inside the bank folder
+  std::optional<std::vector<int>> mask;  // joint indices, when bank.json gives a mask
 };
 
 // How tags and bank entries are compared: lower case, '_' as a space, quotes dropped, runs of

@@ -11,7 +11,8 @@ namespace sigcl::io {
 
 std::string read_input_file(const std::string& path, std::size_t max_bytes) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) fail_input(path, std::string("cannot open: ") + std::strerror(errno));
+  if (::stat(path.c_str(), &st) != 0)
+    fail_input(path, std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) fail_input(path, "is a folder, expected a file");
   if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > max_bytes)
     fail_input(path, "file is " + std::to_string(st.st_size) + " bytes, more than the limit of " +

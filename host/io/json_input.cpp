@@ -27,8 +27,8 @@ const char* type_name(const nlohmann::json& v) {
 
 nlohmann::json parse_json(std::string_view text, const std::string& origin) {
   if (text.size() > kMaxJsonBytes)
-    fail_input(origin, "JSON text is " + std::to_string(text.size()) + " bytes, more than the limit of " +
-                           std::to_string(kMaxJsonBytes));
+    fail_input(origin, "JSON text is " + std::to_string(text.size()) +
+                           " bytes, more than the limit of " + std::to_string(kMaxJsonBytes));
   // The callback sees every value with its depth; refusing deep documents keeps every later
   // recursive walk (dump, destruction) bounded.
   // `depth` counts the containers around the event: an object or array opened at depth 64 is
@@ -57,15 +57,16 @@ nlohmann::json parse_json(std::string_view text, const std::string& origin) {
 }
 
 void JsonField::fail(const std::string& expected) const {
-  fail_input(*origin_, (path_.empty() ? std::string("top level") : path_) + ": expected " + expected +
-                           ", got " + type_name(*value_));
+  fail_input(*origin_, (path_.empty() ? std::string("top level") : path_) + ": expected " +
+                           expected + ", got " + type_name(*value_));
 }
 
 JsonField JsonField::at(const char* key) const {
   if (!value_->is_object()) fail("an object with \"" + std::string(key) + "\"");
   const auto it = value_->find(key);
   if (it == value_->end())
-    fail_input(*origin_, (path_.empty() ? std::string() : path_ + ": ") + "missing \"" + key + "\"");
+    fail_input(*origin_,
+               (path_.empty() ? std::string() : path_ + ": ") + "missing \"" + key + "\"");
   return JsonField(*it, *origin_, path_.empty() ? std::string(key) : path_ + "." + key);
 }
 
@@ -102,14 +103,16 @@ std::int64_t JsonField::as_integer() const {
   }
   if (value_->is_number_float()) {
     const double v = value_->get<double>();
-    if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9.0e15) return static_cast<std::int64_t>(v);
+    if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9.0e15)
+      return static_cast<std::int64_t>(v);
   }
   fail("an integer");
 }
 
 std::string JsonField::as_id() const {
   if (value_->is_string()) return value_->get<std::string>();
-  if (value_->is_number_integer() || value_->is_number_unsigned()) return std::to_string(as_integer());
+  if (value_->is_number_integer() || value_->is_number_unsigned())
+    return std::to_string(as_integer());
   fail("a string or an integer");
 }
 

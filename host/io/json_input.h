@@ -8,7 +8,7 @@
 
 namespace sigcl::io {
 
-constexpr int kMaxJsonDepth = 64;                        // objects/arrays nested deeper are refused
+constexpr int kMaxJsonDepth = 64;  // objects/arrays nested deeper are refused
 constexpr std::size_t kMaxJsonBytes = std::size_t(64) << 20;  // 64 MiB of text
 
 // Parses `text`; a syntax error names the line and column, too deep a nesting the depth.

@@ -1,8 +1,8 @@
 #include "host/io/npy.h"
 
 #include <cmath>
-#include <limits>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 
@@ -16,7 +16,8 @@ namespace {
 constexpr char kMagic[] = "\x93NUMPY";
 constexpr std::size_t kMagicLen = 6;
 
-// ---- the header: a Python dict literal, {'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }
+// ---- the header: a Python dict literal, {'descr': '<f4', 'fortran_order': False, 'shape': (2, 3),
+// }
 
 struct Header {
   std::string descr;
@@ -48,7 +49,8 @@ class HeaderParser {
         h.shape = tuple();
         h.has_shape = true;
       } else {
-        fail("unexpected header key " + io::quoted(key) + " (expected descr, fortran_order, shape)");
+        fail("unexpected header key " + io::quoted(key) +
+             " (expected descr, fortran_order, shape)");
       }
       skip_ws();
       if (peek() == ',') {
@@ -104,14 +106,18 @@ class HeaderParser {
       std::size_t v = 0;
       while (peek() >= '0' && peek() <= '9') {
         v = v * 10 + static_cast<std::size_t>(peek() - '0');
-        if (v > kMaxNpyElements) fail("shape: dimension larger than " + std::to_string(kMaxNpyElements));
+        if (v > kMaxNpyElements)
+          fail("shape: dimension larger than " + std::to_string(kMaxNpyElements));
         ++pos_;
       }
       dims.push_back(v);
-      if (dims.size() > kMaxNpyDims) fail("shape: more than " + std::to_string(kMaxNpyDims) + " dimensions");
+      if (dims.size() > kMaxNpyDims)
+        fail("shape: more than " + std::to_string(kMaxNpyDims) + " dimensions");
       skip_ws();
-      if (peek() == ',') ++pos_;
-      else if (peek() != ')') fail("shape: expected ',' or ')'");
+      if (peek() == ',')
+        ++pos_;
+      else if (peek() != ')')
+        fail("shape: expected ',' or ')'");
     }
     ++pos_;
     return dims;
@@ -133,14 +139,22 @@ void parse_descr(const std::string& d, NpyArray& a, const std::string& origin) {
   const std::string kind = d.substr(1);
   if (order == '>') refuse("is big-endian, which is not supported");
   if (order != '<' && order != '|' && order != '=') refuse("is not supported");
-  if (kind == "f4") a.dtype = DType::f4, a.item_size = 4;
-  else if (kind == "f8") a.dtype = DType::f8, a.item_size = 8;
-  else if (kind == "i4") a.dtype = DType::i4, a.item_size = 4;
-  else if (kind == "i8") a.dtype = DType::i8, a.item_size = 8;
-  else if (kind == "u1") a.dtype = DType::u1, a.item_size = 1;
-  else if (kind == "u4") a.dtype = DType::u4, a.item_size = 4;
-  else if (kind == "u8") a.dtype = DType::u8, a.item_size = 8;
-  else if (kind == "b1") a.dtype = DType::b1, a.item_size = 1;
+  if (kind == "f4")
+    a.dtype = DType::f4, a.item_size = 4;
+  else if (kind == "f8")
+    a.dtype = DType::f8, a.item_size = 8;
+  else if (kind == "i4")
+    a.dtype = DType::i4, a.item_size = 4;
+  else if (kind == "i8")
+    a.dtype = DType::i8, a.item_size = 8;
+  else if (kind == "u1")
+    a.dtype = DType::u1, a.item_size = 1;
+  else if (kind == "u4")
+    a.dtype = DType::u4, a.item_size = 4;
+  else if (kind == "u8")
+    a.dtype = DType::u8, a.item_size = 8;
+  else if (kind == "b1")
+    a.dtype = DType::b1, a.item_size = 1;
   else if (kind[0] == 'U') {
     std::size_t n = 0;
     for (std::size_t i = 1; i < kind.size(); ++i) {
@@ -224,7 +238,8 @@ std::vector<Out> convert(const NpyArray& a, bool integral_only) {
         fail_input(a.origin, "expected a numeric array, got strings (" + a.descr() + ")");
     }
     if (integral_only && !(std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9.2e18))
-      fail_input(a.origin, "expected integers, element " + std::to_string(i) + " is " + number_text(v));
+      fail_input(a.origin,
+                 "expected integers, element " + std::to_string(i) + " is " + number_text(v));
     if (std::is_unsigned_v<Out> && v < 0)
       fail_input(a.origin, "expected non-negative integers, element " + std::to_string(i) + " is " +
                                number_text(v));
@@ -312,7 +327,8 @@ NpyArray NpyArray::from_int32(std::vector<std::size_t> s, const std::vector<std:
 NpyArray NpyArray::from_int64(std::vector<std::size_t> s, const std::vector<std::int64_t>& v) {
   return make(DType::i8, std::move(s), v);
 }
-NpyArray NpyArray::from_uint8(std::vector<std::size_t> s, const std::vector<std::uint8_t>& v, bool as_bool) {
+NpyArray NpyArray::from_uint8(std::vector<std::size_t> s, const std::vector<std::uint8_t>& v,
+                              bool as_bool) {
   return make(as_bool ? DType::b1 : DType::u1, std::move(s), v);
 }
 
@@ -332,7 +348,8 @@ NpyArray parse_npy(std::string_view b, const std::string& origin) {
     fail_input(origin, "not a .npy array (missing the \\x93NUMPY magic)");
   const auto major = static_cast<unsigned char>(b[6]);
   if (major < 1 || major > 3)
-    fail_input(origin, "npy format version " + std::to_string(major) + " is not supported (1, 2 or 3)");
+    fail_input(origin,
+               "npy format version " + std::to_string(major) + " is not supported (1, 2 or 3)");
   const auto* u = reinterpret_cast<const unsigned char*>(b.data());
   std::size_t header_len = 0, offset = 0;
   if (major == 1) {
@@ -340,12 +357,13 @@ NpyArray parse_npy(std::string_view b, const std::string& origin) {
     offset = 10;
   } else {
     if (b.size() < 12) fail_input(origin, "npy header truncated");
-    header_len = std::size_t(u[8]) | std::size_t(u[9]) << 8 | std::size_t(u[10]) << 16 | std::size_t(u[11]) << 24;
+    header_len = std::size_t(u[8]) | std::size_t(u[9]) << 8 | std::size_t(u[10]) << 16 |
+                 std::size_t(u[11]) << 24;
     offset = 12;
   }
   if (header_len > kMaxNpyHeaderBytes)
-    fail_input(origin, "npy header of " + std::to_string(header_len) + " bytes is above the limit of " +
-                           std::to_string(kMaxNpyHeaderBytes));
+    fail_input(origin, "npy header of " + std::to_string(header_len) +
+                           " bytes is above the limit of " + std::to_string(kMaxNpyHeaderBytes));
   if (b.size() < offset + header_len) fail_input(origin, "npy header truncated");
   const Header h = HeaderParser(b.substr(offset, header_len), origin).parse();
 
@@ -356,8 +374,8 @@ NpyArray parse_npy(std::string_view b, const std::string& origin) {
   std::size_t n = 1;
   for (auto d : a.shape) {
     if (d != 0 && n > kMaxNpyElements / d)
-      fail_input(origin, "shape " + a.shape_text() + " has more than " + std::to_string(kMaxNpyElements) +
-                             " elements");
+      fail_input(origin, "shape " + a.shape_text() + " has more than " +
+                             std::to_string(kMaxNpyElements) + " elements");
     n *= d;
   }
   if (n > kMaxNpyBytes / a.item_size)  // long strings: the element cap alone would allow 256 TiB
@@ -367,10 +385,12 @@ NpyArray parse_npy(std::string_view b, const std::string& origin) {
   const std::size_t have = b.size() - offset - header_len;
   if (have < data_bytes)
     fail_input(origin, "truncated: shape " + a.shape_text() + " of " + a.descr() + " needs " +
-                           std::to_string(data_bytes) + " data bytes, the file holds " + std::to_string(have));
+                           std::to_string(data_bytes) + " data bytes, the file holds " +
+                           std::to_string(have));
   if (have > data_bytes)
-    fail_input(origin, std::to_string(have - data_bytes) + " bytes after the array data (expected " +
-                           std::to_string(data_bytes) + ")");
+    fail_input(origin, std::to_string(have - data_bytes) +
+                           " bytes after the array data (expected " + std::to_string(data_bytes) +
+                           ")");
   const auto* data = reinterpret_cast<const std::uint8_t*>(b.data() + offset + header_len);
   a.bytes.assign(data, data + data_bytes);
   if (h.fortran && a.shape.size() > 1) a.bytes = fortran_to_c(a.bytes, a.shape, a.item_size);
@@ -379,7 +399,8 @@ NpyArray parse_npy(std::string_view b, const std::string& origin) {
 
 std::string serialize_npy(const NpyArray& a) {
   std::string dict = "{'descr': '" + a.descr() + "', 'fortran_order': False, 'shape': (";
-  for (std::size_t k = 0; k < a.shape.size(); ++k) dict += (k ? ", " : "") + std::to_string(a.shape[k]);
+  for (std::size_t k = 0; k < a.shape.size(); ++k)
+    dict += (k ? ", " : "") + std::to_string(a.shape[k]);
   if (a.shape.size() == 1) dict += ",";
   dict += "), }";
   // Pad with spaces so the data starts at a multiple of 64 bytes, newline last (numpy's layout).

@@ -13,22 +13,22 @@ namespace sigcl::io {
 // '<U<n>' (unsigned words: the sampler goldens store Philox seeds and keys as uint64/uint32).
 enum class DType { f4, f8, i4, i8, u1, u4, u8, b1, unicode };
 
-constexpr std::size_t kMaxNpyHeaderBytes = 1 << 16;               // numpy itself stays far below
-constexpr std::size_t kMaxNpyElements = std::size_t(1) << 28;     // 268M elements (1 GiB of f4)
-constexpr std::size_t kMaxNpyBytes = std::size_t(2) << 30;        // 2 GiB of data
+constexpr std::size_t kMaxNpyHeaderBytes = 1 << 16;            // numpy itself stays far below
+constexpr std::size_t kMaxNpyElements = std::size_t(1) << 28;  // 268M elements (1 GiB of f4)
+constexpr std::size_t kMaxNpyBytes = std::size_t(2) << 30;     // 2 GiB of data
 constexpr std::size_t kMaxNpyDims = 16;
-constexpr std::size_t kMaxNpyStringChars = 1 << 16;               // '<U<n>' with n above is refused
+constexpr std::size_t kMaxNpyStringChars = 1 << 16;  // '<U<n>' with n above is refused
 
 struct NpyArray {
   DType dtype = DType::f4;
-  std::size_t item_size = 4;         // bytes per element (4·n for '<U<n>')
-  std::vector<std::size_t> shape;    // empty: a 0-d scalar
-  std::vector<std::uint8_t> bytes;   // C order, little-endian
-  std::string origin;                // "file: member", for messages about this array
+  std::size_t item_size = 4;        // bytes per element (4·n for '<U<n>')
+  std::vector<std::size_t> shape;   // empty: a 0-d scalar
+  std::vector<std::uint8_t> bytes;  // C order, little-endian
+  std::string origin;               // "file: member", for messages about this array
 
-  std::size_t size() const;          // element count (1 for a 0-d array)
-  std::string descr() const;         // numpy's dtype string, e.g. "<f4"
-  std::string shape_text() const;    // "[T, 165]"
+  std::size_t size() const;        // element count (1 for a 0-d array)
+  std::string descr() const;       // numpy's dtype string, e.g. "<f4"
+  std::string shape_text() const;  // "[T, 165]"
 
   // Numeric conversions (any numeric or bool dtype; as_int64 refuses non-integral floats).
   std::vector<float> as_float32() const;
@@ -43,10 +43,12 @@ struct NpyArray {
 
   static NpyArray from_float32(std::vector<std::size_t> shape, const std::vector<float>& values);
   static NpyArray from_float64(std::vector<std::size_t> shape, const std::vector<double>& values);
-  static NpyArray from_int32(std::vector<std::size_t> shape, const std::vector<std::int32_t>& values);
-  static NpyArray from_int64(std::vector<std::size_t> shape, const std::vector<std::int64_t>& values);
-  static NpyArray from_uint8(std::vector<std::size_t> shape, const std::vector<std::uint8_t>& values,
-                             bool as_bool = false);
+  static NpyArray from_int32(std::vector<std::size_t> shape,
+                             const std::vector<std::int32_t>& values);
+  static NpyArray from_int64(std::vector<std::size_t> shape,
+                             const std::vector<std::int64_t>& values);
+  static NpyArray from_uint8(std::vector<std::size_t> shape,
+                             const std::vector<std::uint8_t>& values, bool as_bool = false);
   static NpyArray from_string(const std::string& utf8);  // a 0-d '<U<n>' array
 };
 

@@ -50,13 +50,15 @@ NpzReader NpzReader::from_bytes(std::string bytes, const std::string& origin) {
   zip_error_fini(&err);
   const zip_int64_t n = zip_get_num_entries(impl->archive, 0);
   if (n < 0 || static_cast<std::uint64_t>(n) > kMaxNpzMembers)
-    fail_input(origin, std::to_string(n) + " members, more than the limit of " + std::to_string(kMaxNpzMembers));
+    fail_input(origin, std::to_string(n) + " members, more than the limit of " +
+                           std::to_string(kMaxNpzMembers));
   for (zip_uint64_t i = 0; i < static_cast<zip_uint64_t>(n); ++i) {
     const char* raw = zip_get_name(impl->archive, i, ZIP_FL_ENC_GUESS);
     if (!raw) continue;
     std::string name = raw;
     if (!name.empty() && name.back() == '/') continue;  // a folder entry
-    if (name.size() > kSuffix.size() && name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) == 0)
+    if (name.size() > kSuffix.size() &&
+        name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) == 0)
       name.resize(name.size() - kSuffix.size());
     if (impl->index.emplace(name, i).second) impl->names.push_back(name);
   }
@@ -65,7 +67,9 @@ NpzReader NpzReader::from_bytes(std::string bytes, const std::string& origin) {
   return r;
 }
 
-NpzReader NpzReader::open(const std::string& path) { return from_bytes(read_input_file(path), path); }
+NpzReader NpzReader::open(const std::string& path) {
+  return from_bytes(read_input_file(path), path);
+}
 
 const std::string& NpzReader::origin() const { return impl_->origin; }
 const std::vector<std::string>& NpzReader::names() const { return impl_->names; }
@@ -86,11 +90,12 @@ NpyArray NpzReader::get(const std::string& name) const {
     fail_input(where, "cannot read the member's size from the archive");
   // The declared size decides the allocation, so it is checked before anything is inflated.
   if (st.size > kMaxNpzMemberBytes)
-    fail_input(where, "member declares " + std::to_string(st.size) + " bytes, more than the limit of " +
-                          std::to_string(kMaxNpzMemberBytes));
+    fail_input(where, "member declares " + std::to_string(st.size) +
+                          " bytes, more than the limit of " + std::to_string(kMaxNpzMemberBytes));
   if ((st.valid & ZIP_STAT_COMP_SIZE) && st.size > (st.comp_size + 1) * kMaxDeflateRatio)
     fail_input(where, "member declares " + std::to_string(st.size) + " bytes from " +
-                          std::to_string(st.comp_size) + " compressed bytes, more than deflate can produce");
+                          std::to_string(st.comp_size) +
+                          " compressed bytes, more than deflate can produce");
   zip_file_t* f = zip_fopen_index(impl_->archive, it->second, 0);
   if (!f) fail_input(where, std::string("cannot open member: ") + zip_strerror(impl_->archive));
   std::string data(static_cast<std::size_t>(st.size) + 1, '\0');  // one spare byte detects overruns
@@ -106,9 +111,11 @@ NpyArray NpzReader::get(const std::string& name) const {
     got += static_cast<std::uint64_t>(k);
   }
   zip_fclose(f);
-  if (got > st.size) fail_input(where, "member is larger than its declared " + std::to_string(st.size) + " bytes");
+  if (got > st.size)
+    fail_input(where, "member is larger than its declared " + std::to_string(st.size) + " bytes");
   if (got < st.size)
-    fail_input(where, "member is truncated: " + std::to_string(got) + " of " + std::to_string(st.size) + " bytes");
+    fail_input(where, "member is truncated: " + std::to_string(got) + " of " +
+                          std::to_string(st.size) + " bytes");
   data.resize(static_cast<std::size_t>(st.size));
   return parse_npy(data, where);
 }
@@ -144,7 +151,8 @@ std::string NpzWriter::to_bytes(bool compress) const {
     payloads.push_back(serialize_npy(array));
     zip_source_t* s = zip_source_buffer(za, payloads.back().data(), payloads.back().size(), 0);
     if (!s) abort_with(zip_strerror(za));
-    const zip_int64_t idx = zip_file_add(za, (name + ".npy").c_str(), s, ZIP_FL_ENC_UTF_8 | ZIP_FL_OVERWRITE);
+    const zip_int64_t idx =
+        zip_file_add(za, (name + ".npy").c_str(), s, ZIP_FL_ENC_UTF_8 | ZIP_FL_OVERWRITE);
     if (idx < 0) {
       zip_source_free(s);
       abort_with(zip_strerror(za));
@@ -167,7 +175,8 @@ std::string NpzWriter::to_bytes(bool compress) const {
   const zip_int64_t n = zip_source_read(out, bytes.data(), bytes.size());
   zip_source_close(out);
   zip_source_free(out);
-  if (n < 0 || static_cast<std::uint64_t>(n) != st.size) throw RuntimeError("npz: short read of the archive");
+  if (n < 0 || static_cast<std::uint64_t>(n) != st.size)
+    throw RuntimeError("npz: short read of the archive");
   return bytes;
 }
 

@@ -9,7 +9,7 @@
 
 namespace sigcl::io {
 
-constexpr double kMaxClipSeconds = 600;   // a gesture is seconds long; 10 minutes is not a gesture
+constexpr double kMaxClipSeconds = 600;  // a gesture is seconds long; 10 minutes is not a gesture
 constexpr double kMaxClipFps = 1000;
 // Values a clip may hold: axis-angle components in radians and root translation in metres.
 // Beyond them a file is not a motion (and 1e300 overflows the rotation's norm to NaN, or the
@@ -18,11 +18,11 @@ constexpr double kMaxAxisAngle = 1e4;
 constexpr double kMaxTranslation = 1e4;
 
 struct MotionClip {
-  int n_frames = 0;           // N_m, at 30 FPS
-  std::vector<float> rot6d;   // [N_m, 330]
-  std::vector<float> trans;   // [N_m, 3]; zeros when the file has no `trans`
-  double source_fps = 0;      // the file's rate
-  int source_frames = 0;      // the file's T
+  int n_frames = 0;          // N_m, at 30 FPS
+  std::vector<float> rot6d;  // [N_m, 330]
+  std::vector<float> trans;  // [N_m, 3]; zeros when the file has no `trans`
+  double source_fps = 0;     // the file's rate
+  int source_frames = 0;     // the file's T
 };
 
 // The clip in file form (validated: widths, finite values, rate, length), not yet resampled.

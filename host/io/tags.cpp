@@ -25,8 +25,8 @@ std::string collapse_spaces(std::string_view s) {
 
 // For each of `a`'s items, the index of `b`'s item it aligns with (match or substitution), or
 // -1; and how many aligned items are equal.
-std::vector<std::ptrdiff_t> align(const std::vector<std::string>& a, const std::vector<std::string>& b,
-                                  std::size_t* matches) {
+std::vector<std::ptrdiff_t> align(const std::vector<std::string>& a,
+                                  const std::vector<std::string>& b, std::size_t* matches) {
   const std::size_t n = a.size(), m = b.size();
   enum : std::uint8_t { kDiag, kUp, kLeft };
   std::vector<std::uint8_t> move((n + 1) * (m + 1));
@@ -66,7 +66,8 @@ std::vector<std::ptrdiff_t> align(const std::vector<std::string>& a, const std::
 
 }  // namespace
 
-std::vector<Tag> parse_tags_json(std::string_view text, const std::string& origin, std::size_t n_words) {
+std::vector<Tag> parse_tags_json(std::string_view text, const std::string& origin,
+                                 std::size_t n_words) {
   const nlohmann::json doc = parse_json(text, origin);
   const JsonField root(doc, origin);
   const JsonField list = root.is_object() && root.has("tags") ? root.at("tags") : root;
@@ -79,16 +80,20 @@ std::vector<Tag> parse_tags_json(std::string_view text, const std::string& origi
     tag.where = origin + ": " + e.path();
     tag.gesture = collapse_spaces(e.at("gesture").as_id());
     if (tag.gesture.empty() || tag.gesture.size() > kMaxTagChars)
-      fail_input(origin, e.path() + ".gesture: expected 1.." + std::to_string(kMaxTagChars) + " characters");
+      fail_input(origin, e.path() + ".gesture: expected 1.." + std::to_string(kMaxTagChars) +
+                             " characters");
     const bool by_word = e.has("word"), by_time = e.has("time");
-    if (by_word == by_time) fail_input(origin, e.path() + ": expected exactly one of \"word\" and \"time\"");
+    if (by_word == by_time)
+      fail_input(origin, e.path() + ": expected exactly one of \"word\" and \"time\"");
     if (by_word) {
       const JsonField w = e.at("word");
       const std::int64_t k = w.as_integer();
-      if (k < 0) fail_input(origin, w.path() + ": word index " + std::to_string(k) + " is negative");
+      if (k < 0)
+        fail_input(origin, w.path() + ": word index " + std::to_string(k) + " is negative");
       if (static_cast<std::uint64_t>(k) >= n_words)
-        fail_input(origin, w.path() + ": word index " + std::to_string(k) + " is beyond the transcript (" +
-                               std::to_string(n_words) + " words, indices 0.." +
+        fail_input(origin, w.path() + ": word index " + std::to_string(k) +
+                               " is beyond the transcript (" + std::to_string(n_words) +
+                               " words, indices 0.." +
                                (n_words ? std::to_string(n_words - 1) : std::string("none")) + ")");
       tag.word = static_cast<std::size_t>(k);
     } else {
@@ -105,10 +110,10 @@ std::vector<Tag> parse_tags_json(std::string_view text, const std::string& origi
 std::vector<Tag> parse_tagged_transcript(std::string_view bytes, const std::string& origin,
                                          const std::vector<Word>& words) {
   const std::string text = text_to_utf8(bytes);
-  std::vector<std::string> said;        // the transcript's words, normalised
+  std::vector<std::string> said;  // the transcript's words, normalised
   struct Pending {
     Tag tag;
-    std::ptrdiff_t after;               // index into `said` of the word before the tag
+    std::ptrdiff_t after;  // index into `said` of the word before the tag
   };
   std::vector<Pending> pending;
   int line = 1;
@@ -124,18 +129,24 @@ std::vector<Tag> parse_tagged_transcript(std::string_view bytes, const std::stri
       end_word();
       const std::size_t close = text.find_first_of("()", i + 1);
       if (close == std::string::npos || text[close] == '(')
-        fail_input(origin, "line " + std::to_string(line) + ": tag opened with '(' is not closed with ')'");
+        fail_input(origin,
+                   "line " + std::to_string(line) + ": tag opened with '(' is not closed with ')'");
       const std::string inner(text.substr(i + 1, close - i - 1));
-      Pending p{{collapse_spaces(inner), std::nullopt, std::nullopt, origin + ": line " + std::to_string(line)},
+      Pending p{{collapse_spaces(inner), std::nullopt, std::nullopt,
+                 origin + ": line " + std::to_string(line)},
                 static_cast<std::ptrdiff_t>(said.size()) - 1};
-      if (p.tag.gesture.empty()) fail_input(origin, "line " + std::to_string(line) + ": empty tag ()");
+      if (p.tag.gesture.empty())
+        fail_input(origin, "line " + std::to_string(line) + ": empty tag ()");
       if (p.tag.gesture.size() > kMaxTagChars)
-        fail_input(origin, "line " + std::to_string(line) + ": tag longer than " + std::to_string(kMaxTagChars) + " characters");
+        fail_input(origin, "line " + std::to_string(line) + ": tag longer than " +
+                               std::to_string(kMaxTagChars) + " characters");
       if (p.after < 0)
-        fail_input(origin, "line " + std::to_string(line) + ": tag (" + p.tag.gesture + ") has no word before it");
+        fail_input(origin, "line " + std::to_string(line) + ": tag (" + p.tag.gesture +
+                               ") has no word before it");
       for (std::size_t k = i; k < close; ++k) line += text[k] == '\n';
       pending.push_back(std::move(p));
-      if (pending.size() > kMaxTags) fail_input(origin, "more than " + std::to_string(kMaxTags) + " tags");
+      if (pending.size() > kMaxTags)
+        fail_input(origin, "more than " + std::to_string(kMaxTags) + " tags");
       i = close;
     } else if (c == ')') {
       fail_input(origin, "line " + std::to_string(line) + ": ')' without a '(' before it");
@@ -147,7 +158,8 @@ std::vector<Tag> parse_tagged_transcript(std::string_view bytes, const std::stri
     }
   }
   end_word();
-  if (said.size() > kMaxWords) fail_input(origin, "more than " + std::to_string(kMaxWords) + " words");
+  if (said.size() > kMaxWords)
+    fail_input(origin, "more than " + std::to_string(kMaxWords) + " words");
 
   std::vector<std::string> timed;  // the word list's normalised words that can carry a tag
   std::vector<std::size_t> timed_index;
@@ -158,33 +170,40 @@ std::vector<Tag> parse_tagged_transcript(std::string_view bytes, const std::stri
     timed_index.push_back(k);
   }
   if (pending.empty()) return {};
-  if (timed.empty()) fail_input(origin, "the transcript has tags but the word timings hold no words");
+  if (timed.empty())
+    fail_input(origin, "the transcript has tags but the word timings hold no words");
   if (said.size() * timed.size() > kMaxAlignmentCells)
     fail_input(origin, "aligning " + std::to_string(said.size()) + " transcript words with " +
                            std::to_string(timed.size()) + " timed words exceeds the limit of " +
-                           std::to_string(kMaxAlignmentCells) + " cells; split the utterance or give the tags as JSON");
+                           std::to_string(kMaxAlignmentCells) +
+                           " cells; split the utterance or give the tags as JSON");
   std::size_t matches = 0;
   const std::vector<std::ptrdiff_t> map = align(said, timed, &matches);
   const std::size_t shorter = std::min(said.size(), timed.size());
   if (2 * matches < shorter)
-    fail_input(origin, "the transcript does not match the word timings: only " + std::to_string(matches) + " of " +
-                           std::to_string(shorter) + " words agree");
+    fail_input(origin, "the transcript does not match the word timings: only " +
+                           std::to_string(matches) + " of " + std::to_string(shorter) +
+                           " words agree");
   std::vector<Tag> tags;
   for (auto& p : pending) {
     std::ptrdiff_t k = p.after;
     while (k >= 0 && map[static_cast<std::size_t>(k)] < 0) --k;  // nearest aligned word before it
     if (k < 0)
-      for (k = p.after; k < static_cast<std::ptrdiff_t>(map.size()) && map[static_cast<std::size_t>(k)] < 0;) ++k;
+      for (k = p.after;
+           k < static_cast<std::ptrdiff_t>(map.size()) && map[static_cast<std::size_t>(k)] < 0;)
+        ++k;
     p.tag.word = timed_index[static_cast<std::size_t>(map[static_cast<std::size_t>(k)])];
     tags.push_back(std::move(p.tag));
   }
   return tags;
 }
 
-std::vector<Tag> parse_tags(std::string_view bytes, const std::string& origin, const std::vector<Word>& words) {
+std::vector<Tag> parse_tags(std::string_view bytes, const std::string& origin,
+                            const std::vector<Word>& words) {
   const std::string text = text_to_utf8(bytes);
   const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) fail_input(origin, "empty file, expected tags (JSON or a tagged transcript)");
+  if (first == std::string::npos)
+    fail_input(origin, "empty file, expected tags (JSON or a tagged transcript)");
   if (text[first] == '[' || text[first] == '{') return parse_tags_json(text, origin, words.size());
   return parse_tagged_transcript(text, origin, words);
 }

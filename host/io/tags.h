@@ -27,7 +27,8 @@ struct Tag {
 };
 
 // `n_words`: the length of the word list; a word index at or beyond it is an error.
-std::vector<Tag> parse_tags_json(std::string_view text, const std::string& origin, std::size_t n_words);
+std::vector<Tag> parse_tags_json(std::string_view text, const std::string& origin,
+                                 std::size_t n_words);
 
 // The transcript's words are matched to `words` by a minimum-edit-distance alignment of their
 // normalised forms (normalize_word; match 0, substitution/insertion/deletion 1). A tag goes to
@@ -38,7 +39,8 @@ std::vector<Tag> parse_tagged_transcript(std::string_view text, const std::strin
                                          const std::vector<Word>& words);
 
 // JSON when the text starts with '[' or '{', else a tagged transcript.
-std::vector<Tag> parse_tags(std::string_view text, const std::string& origin, const std::vector<Word>& words);
+std::vector<Tag> parse_tags(std::string_view text, const std::string& origin,
+                            const std::vector<Word>& words);
 std::vector<Tag> load_tags(const std::string& path, const std::vector<Word>& words);
 
 }  // namespace sigcl::io

@@ -20,9 +20,10 @@ struct Token {
 };
 
 bool is_label(const std::string& w) {
-  static const char* kLabels[] = {"File", "type", "Object", "class", "xmin", "xmax", "tiers?", "size", "item",
-                                  "intervals", "intervals:", "points", "points:", "name", "text", "number",
-                                  "mark", "=", ":", "]:"};
+  static const char* kLabels[] = {"File",       "type",   "Object",  "class", "xmin",
+                                  "xmax",       "tiers?", "size",    "item",  "intervals",
+                                  "intervals:", "points", "points:", "name",  "text",
+                                  "number",     "mark",   "=",       ":",     "]:"};
   for (const char* l : kLabels)
     if (w == l) return true;
   return false;
@@ -32,7 +33,9 @@ std::vector<Token> tokenize(const std::string& s, const std::string& origin) {
   std::vector<Token> out;
   int line = 1;
   std::size_t i = 0;
-  auto at_space = [&](std::size_t k) { return k >= s.size() || std::isspace(static_cast<unsigned char>(s[k])); };
+  auto at_space = [&](std::size_t k) {
+    return k >= s.size() || std::isspace(static_cast<unsigned char>(s[k]));
+  };
   while (i < s.size()) {
     const char c = s[i];
     if (c == '\n') ++line;
@@ -42,7 +45,8 @@ std::vector<Token> tokenize(const std::string& s, const std::string& origin) {
       Token t{Token::kString, {}, 0, line};
       ++i;
       while (true) {
-        if (i >= s.size()) fail_input(origin, "line " + std::to_string(t.line) + ": unterminated string");
+        if (i >= s.size())
+          fail_input(origin, "line " + std::to_string(t.line) + ": unterminated string");
         if (s[i] == '"') {
           if (i + 1 < s.size() && s[i + 1] == '"') {
             t.text += '"';
@@ -63,7 +67,8 @@ std::vector<Token> tokenize(const std::string& s, const std::string& origin) {
       ++i;
     } else if (c == '<') {
       const std::size_t end = s.find('>', i);
-      if (end == std::string::npos) fail_input(origin, "line " + std::to_string(line) + ": unterminated <flag>");
+      if (end == std::string::npos)
+        fail_input(origin, "line " + std::to_string(line) + ": unterminated <flag>");
       out.push_back({Token::kFlag, s.substr(i + 1, end - i - 1), 0, line});
       i = end + 1;
     } else {
@@ -74,11 +79,14 @@ std::vector<Token> tokenize(const std::string& s, const std::string& origin) {
       const double v = std::strtod(word.c_str(), &end);
       // A whole word that reads as a number is a value, Praat's labels ("xmin", "=") are skipped,
       // anything else is kept so that the error points at it.
-      if (end != word.c_str() && *end == '\0') out.push_back({Token::kNumber, word, v, line});
-      else if (!is_label(word)) out.push_back({Token::kWord, word, 0, line});
+      if (end != word.c_str() && *end == '\0')
+        out.push_back({Token::kNumber, word, v, line});
+      else if (!is_label(word))
+        out.push_back({Token::kWord, word, 0, line});
       i = j;
     }
-    if (out.size() > 4 * kMaxTextGridIntervals) fail_input(origin, "too many values for a TextGrid");
+    if (out.size() > 4 * kMaxTextGridIntervals)
+      fail_input(origin, "too many values for a TextGrid");
   }
   return out;
 }
@@ -95,21 +103,28 @@ class Reader {
   }
   std::string string(const char* what) {
     if (done()) fail(std::string("unexpected end of file, expected ") + what);
-    if (t_[pos_].kind != Token::kString) fail(std::string("expected ") + what + " (a quoted string), got " + io::quoted(t_[pos_].text));
+    if (t_[pos_].kind != Token::kString)
+      fail(std::string("expected ") + what + " (a quoted string), got " +
+           io::quoted(t_[pos_].text));
     return t_[pos_++].text;
   }
   double number(const char* what) {
     if (done()) fail(std::string("unexpected end of file, expected ") + what);
     const Token& t = t_[pos_];
-    if (t.kind != Token::kNumber) fail(std::string("expected ") + what + " (a number), got " + io::quoted(t.text));
-    if (!std::isfinite(t.number)) fail(std::string(what) + " is " + t.text + ", expected a finite number");
+    if (t.kind != Token::kNumber)
+      fail(std::string("expected ") + what + " (a number), got " + io::quoted(t.text));
+    if (!std::isfinite(t.number))
+      fail(std::string(what) + " is " + t.text + ", expected a finite number");
     ++pos_;
     return t.number;
   }
   std::size_t count(const char* what, std::size_t max) {
     const double v = number(what);
-    if (v < 0 || v != std::floor(v)) fail(std::string(what) + " must be a whole number, got " + number_text(v));
-    if (v > static_cast<double>(max)) fail(std::string(what) + " " + number_text(v) + " is above the limit of " + std::to_string(max));
+    if (v < 0 || v != std::floor(v))
+      fail(std::string(what) + " must be a whole number, got " + number_text(v));
+    if (v > static_cast<double>(max))
+      fail(std::string(what) + " " + number_text(v) + " is above the limit of " +
+           std::to_string(max));
     return static_cast<std::size_t>(v);
   }
   int line() const { return done() ? 0 : t_[pos_].line; }
@@ -124,27 +139,36 @@ class Reader {
 bool iequals(const std::string& a, const char* b) {
   std::size_t i = 0;
   for (; i < a.size() && b[i]; ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
   return i == a.size() && !b[i];
 }
 
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r\n");
-  return a == std::string::npos ? std::string() : s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
+  return a == std::string::npos ? std::string()
+                                : s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
 }
 
 }  // namespace
 
 std::vector<Word> parse_textgrid(std::string_view bytes, const std::string& origin) {
-  if (bytes.size() > kMaxTextBytes) fail_input(origin, "file is larger than the limit of " + std::to_string(kMaxTextBytes) + " bytes");
+  if (bytes.size() > kMaxTextBytes)
+    fail_input(origin,
+               "file is larger than the limit of " + std::to_string(kMaxTextBytes) + " bytes");
   const std::string text = text_to_utf8(bytes);
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) fail_input(origin, "empty file, expected a Praat TextGrid");
-  if (text.rfind("ooBinaryFile", 0) == 0) fail_input(origin, "binary TextGrids are not supported; save it as text from Praat");
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    fail_input(origin, "empty file, expected a Praat TextGrid");
+  if (text.rfind("ooBinaryFile", 0) == 0)
+    fail_input(origin, "binary TextGrids are not supported; save it as text from Praat");
   Reader r(tokenize(text, origin), origin);
   const std::string file_type = r.string("the file type \"ooTextFile\"");
-  if (file_type != "ooTextFile") r.fail("file type is " + io::quoted(file_type) + ", expected \"ooTextFile\"");
+  if (file_type != "ooTextFile")
+    r.fail("file type is " + io::quoted(file_type) + ", expected \"ooTextFile\"");
   const std::string object = r.string("the object class \"TextGrid\"");
-  if (object.rfind("TextGrid", 0) != 0) fail_input(origin, "object class is " + io::quoted(object) + ", expected \"TextGrid\"");
+  if (object.rfind("TextGrid", 0) != 0)
+    fail_input(origin, "object class is " + io::quoted(object) + ", expected \"TextGrid\"");
   r.number("xmin");
   r.number("xmax");
   if (r.peek() && r.peek()->kind == Token::kFlag) {  // "tiers? <exists>"
@@ -168,8 +192,9 @@ std::vector<Word> parse_textgrid(std::string_view bytes, const std::string& orig
         w.end = r.number("interval xmax");
         w.text = trim(r.string("interval text"));
         if (w.end < w.start)
-          fail_input(origin, "line " + std::to_string(line) + ": interval " + std::to_string(i + 1) + " of tier " +
-                                 io::quoted(name) + " ends (" + number_text(w.end) + ") before it starts (" +
+          fail_input(origin, "line " + std::to_string(line) + ": interval " +
+                                 std::to_string(i + 1) + " of tier " + io::quoted(name) +
+                                 " ends (" + number_text(w.end) + ") before it starts (" +
                                  number_text(w.start) + ")");
         if (!w.text.empty()) words.push_back(std::move(w));
         if (words.size() > kMaxWords) r.fail("more than " + std::to_string(kMaxWords) + " words");

@@ -36,7 +36,8 @@ Vocabulary Vocabulary::parse_json(std::string_view text, const std::string& orig
   const nlohmann::json doc = io::parse_json(text, origin);
   const JsonField root(doc, origin);
   const std::size_t n = root.array_size(kMaxVocabulary);
-  if (n < 2) fail_input(origin, "expected at least PAD and UNK, got " + std::to_string(n) + " entries");
+  if (n < 2)
+    fail_input(origin, "expected at least PAD and UNK, got " + std::to_string(n) + " entries");
   std::vector<std::string> tokens;
   tokens.reserve(n);
   for (std::size_t i = 0; i < n; ++i) tokens.push_back(root.at(i).as_string());

@@ -28,7 +28,9 @@ class Vocabulary {
   static Vocabulary parse_json(std::string_view text, const std::string& origin);
 
   std::size_t size() const { return tokens_.size(); }
-  const std::string& token(std::int64_t id) const { return tokens_.at(static_cast<std::size_t>(id)); }
+  const std::string& token(std::int64_t id) const {
+    return tokens_.at(static_cast<std::size_t>(id));
+  }
   // PAD for a word that normalises to "", UNK for one not in the vocabulary.
   std::int64_t id(std::string_view word) const;
 

@@ -12,7 +12,8 @@ namespace {
 
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r\n");
-  return a == std::string::npos ? std::string() : s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
+  return a == std::string::npos ? std::string()
+                                : s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
 }
 
 std::string describe(const std::vector<Word>& words, std::size_t i) {
@@ -28,8 +29,9 @@ std::string describe(const std::vector<Word>& words, std::size_t i) {
 void interpolate_untimed(std::vector<Word>& words, const std::vector<bool>& timed,
                          const std::string& origin) {
   if (std::find(timed.begin(), timed.end(), true) == timed.end())
-    fail_input(origin, "no word has \"start\" and \"end\" times (run Whisper with word "
-                       "timestamps)");
+    fail_input(origin,
+               "no word has \"start\" and \"end\" times (run Whisper with word "
+               "timestamps)");
   for (std::size_t a = 0; a < words.size();) {
     if (timed[a]) {
       ++a;
@@ -52,15 +54,18 @@ void interpolate_untimed(std::vector<Word>& words, const std::vector<bool>& time
 
 void validate_words(const std::vector<Word>& words, const std::string& origin) {
   if (words.size() > kMaxWords)
-    fail_input(origin, std::to_string(words.size()) + " words, more than the limit of " + std::to_string(kMaxWords));
+    fail_input(origin, std::to_string(words.size()) + " words, more than the limit of " +
+                           std::to_string(kMaxWords));
   for (std::size_t i = 0; i < words.size(); ++i) {
     const Word& w = words[i];
-    if (!std::isfinite(w.start) || !std::isfinite(w.end)) fail_input(origin, describe(words, i) + ": times must be finite");
+    if (!std::isfinite(w.start) || !std::isfinite(w.end))
+      fail_input(origin, describe(words, i) + ": times must be finite");
     if (w.start < 0) fail_input(origin, describe(words, i) + ": negative start time");
     if (w.end < w.start) fail_input(origin, describe(words, i) + ": ends before it starts");
     if (i == 0) continue;
     if (w.start < words[i - 1].start)
-      fail_input(origin, describe(words, i) + " is out of order: it starts before " + describe(words, i - 1));
+      fail_input(origin, describe(words, i) + " is out of order: it starts before " +
+                             describe(words, i - 1));
     if (w.start < words[i - 1].end - kWordTimeTolerance)
       fail_input(origin, describe(words, i) + " overlaps " + describe(words, i - 1));
   }
@@ -95,7 +100,8 @@ std::vector<Word> parse_whisper_json(std::string_view text, const std::string& o
       if (word.text.empty()) continue;
       words.push_back(std::move(word));
       timed.push_back(has_times);
-      if (words.size() > kMaxWords) fail_input(origin, "more than " + std::to_string(kMaxWords) + " words");
+      if (words.size() > kMaxWords)
+        fail_input(origin, "more than " + std::to_string(kMaxWords) + " words");
     }
   }
   if (!words.empty()) interpolate_untimed(words, timed, origin);
@@ -106,19 +112,24 @@ std::vector<Word> parse_whisper_json(std::string_view text, const std::string& o
 std::vector<Word> parse_words(std::string_view bytes, const std::string& origin) {
   const std::string text = text_to_utf8(bytes);
   const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) fail_input(origin, "empty file, expected word timings (TextGrid or Whisper JSON)");
+  if (first == std::string::npos)
+    fail_input(origin, "empty file, expected word timings (TextGrid or Whisper JSON)");
   return text[first] == '{' ? parse_whisper_json(text, origin) : parse_textgrid(text, origin);
 }
 
-std::vector<Word> load_words(const std::string& path) { return parse_words(read_input_file(path, kMaxTextBytes), path); }
+std::vector<Word> load_words(const std::string& path) {
+  return parse_words(read_input_file(path, kMaxTextBytes), path);
+}
 
-std::vector<std::int64_t> frame_tokens(const std::vector<Word>& words, const Vocabulary& vocab, int n_frames, int fps) {
+std::vector<std::int64_t> frame_tokens(const std::vector<Word>& words, const Vocabulary& vocab,
+                                       int n_frames, int fps) {
   std::vector<std::int64_t> tokens(static_cast<std::size_t>(std::max(0, n_frames)), kPadToken);
   std::size_t w = 0;
   for (int n = 0; n < n_frames; ++n) {
     const double t = (n + 0.5) / fps;
     while (w < words.size() && words[w].end <= t) ++w;  // words are in time order
-    if (w < words.size() && words[w].start <= t) tokens[static_cast<std::size_t>(n)] = vocab.id(words[w].text);
+    if (w < words.size() && words[w].start <= t)
+      tokens[static_cast<std::size_t>(n)] = vocab.id(words[w].text);
   }
   return tokens;
 }

@@ -12,7 +12,7 @@
 
 namespace sigcl::io {
 
-constexpr std::size_t kMaxWords = 200000;          // ~20 hours of speech
+constexpr std::size_t kMaxWords = 200000;  // ~20 hours of speech
 constexpr std::size_t kMaxTextGridTiers = 1000;
 constexpr std::size_t kMaxTextGridIntervals = 4 * kMaxWords;  // per tier: words, silences, phones
 constexpr std::size_t kMaxTextBytes = std::size_t(64) << 20;
@@ -39,7 +39,7 @@ void validate_words(const std::vector<Word>& words, const std::string& origin);
 // The token of each of `n_frames` frames: frame n stands for the time at its centre,
 // (n + ½)/fps, and takes the word whose [start, end) holds it, through `vocab` (UNK when not in
 // it); frames in gaps, and words that normalise to nothing, give PAD. Words must be validated.
-std::vector<std::int64_t> frame_tokens(const std::vector<Word>& words, const Vocabulary& vocab, int n_frames,
-                                       int fps);
+std::vector<std::int64_t> frame_tokens(const std::vector<Word>& words, const Vocabulary& vocab,
+                                       int n_frames, int fps);
 
 }  // namespace sigcl::io

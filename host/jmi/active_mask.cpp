@@ -17,7 +17,8 @@ std::array<double, motion::kJoints> joint_variances(const std::vector<float>& ro
   std::array<double, motion::kJoints> v{};
   for (int c = 0; c < motion::kRotChannels; ++c) {
     double mean = 0;  // two passes in double: exact enough for a still joint to read ~0
-    for (int t = 0; t < n_frames; ++t) mean += rot6d[static_cast<std::size_t>(t) * motion::kRotChannels + c];
+    for (int t = 0; t < n_frames; ++t)
+      mean += rot6d[static_cast<std::size_t>(t) * motion::kRotChannels + c];
     mean /= n_frames;
     double ss = 0;
     for (int t = 0; t < n_frames; ++t) {
@@ -31,16 +32,21 @@ std::array<double, motion::kJoints> joint_variances(const std::vector<float>& ro
 
 }  // namespace
 
-int ActiveMask::count() const { return static_cast<int>(std::count(active.begin(), active.end(), true)); }
-
-void validate(const ActiveMaskParams& p) {
-  if (!(p.rho >= 0 && p.rho <= 1)) throw InputError("rho must be in [0, 1], got " + number_text(p.rho));
-  if (!(p.v_min >= 0) || !std::isfinite(p.v_min))
-    throw InputError("v_min must be a finite number >= 0, got " + number_text(p.v_min));
-  if (p.parent_depth < 0) throw InputError("parent depth must be >= 0, got " + std::to_string(p.parent_depth));
+int ActiveMask::count() const {
+  return static_cast<int>(std::count(active.begin(), active.end(), true));
 }
 
-ActiveMask compute_active_mask(const std::vector<float>& rot6d, int n_frames, const ActiveMaskParams& params) {
+void validate(const ActiveMaskParams& p) {
+  if (!(p.rho >= 0 && p.rho <= 1))
+    throw InputError("rho must be in [0, 1], got " + number_text(p.rho));
+  if (!(p.v_min >= 0) || !std::isfinite(p.v_min))
+    throw InputError("v_min must be a finite number >= 0, got " + number_text(p.v_min));
+  if (p.parent_depth < 0)
+    throw InputError("parent depth must be >= 0, got " + std::to_string(p.parent_depth));
+}
+
+ActiveMask compute_active_mask(const std::vector<float>& rot6d, int n_frames,
+                               const ActiveMaskParams& params) {
   validate(params);
   ActiveMask m;
   m.variance = joint_variances(rot6d, n_frames);
@@ -60,7 +66,8 @@ ActiveMask compute_active_mask(const std::vector<float>& rot6d, int n_frames, co
   return m;
 }
 
-ActiveMask manual_mask(const std::vector<int>& joints, const std::vector<float>& rot6d, int n_frames) {
+ActiveMask manual_mask(const std::vector<int>& joints, const std::vector<float>& rot6d,
+                       int n_frames) {
   ActiveMask m;
   m.variance = joint_variances(rot6d, n_frames);
   for (int j : joints) m.active.at(static_cast<std::size_t>(j)) = true;

@@ -9,15 +9,16 @@
 namespace sigcl::jmi {
 
 struct ActiveMaskParams {
-  double rho = 0.2;       // ρ: active when v_j >= ρ · max_j v_j ...
-  double v_min = 1e-4;    // ... and v_j >= v_min
-  int parent_depth = 1;   // ancestors added per active joint
+  double rho = 0.2;      // ρ: active when v_j >= ρ · max_j v_j ...
+  double v_min = 1e-4;   // ... and v_j >= v_min
+  int parent_depth = 1;  // ancestors added per active joint
 };
 
 struct ActiveMask {
   std::array<bool, motion::kJoints> active{};       // M_m: edit this joint's 6 channels
   std::array<bool, motion::kJoints> as_ancestor{};  // active only because a descendant is
-  std::array<double, motion::kJoints> variance{};   // v_j: Σ over its 6 channels of the temporal variance
+  std::array<double, motion::kJoints>
+      variance{};  // v_j: Σ over its 6 channels of the temporal variance
   int count() const;
 };
 
@@ -26,9 +27,11 @@ struct ActiveMask {
 void validate(const ActiveMaskParams& params);
 
 // `rot6d` is the raw (un-normalised) clip [n_frames, 330]; variances are population (ddof 0).
-ActiveMask compute_active_mask(const std::vector<float>& rot6d, int n_frames, const ActiveMaskParams& params = {});
+ActiveMask compute_active_mask(const std::vector<float>& rot6d, int n_frames,
+                               const ActiveMaskParams& params = {});
 
 // A bank's manual mask (joint indices): exactly those joints, no ancestors; variances reported.
-ActiveMask manual_mask(const std::vector<int>& joints, const std::vector<float>& rot6d, int n_frames);
+ActiveMask manual_mask(const std::vector<int>& joints, const std::vector<float>& rot6d,
+                       int n_frames);
 
 }  // namespace sigcl::jmi

@@ -18,8 +18,8 @@ std::vector<Injection> place_tags(std::vector<Injection> tags, const std::vector
                                   int fps) {
   for (auto& t : tags) {
     if (t.utterance < 0 || t.utterance >= static_cast<int>(lengths.size()))
-      throw InputError("a gesture tag names utterance " + std::to_string(t.utterance) +
-                       " of " + std::to_string(lengths.size()));
+      throw InputError("a gesture tag names utterance " + std::to_string(t.utterance) + " of " +
+                       std::to_string(lengths.size()));
     if (t.clip_frames < 1) throw InputError("a gesture clip has no frames");
     t.s_star = clip_start(t.word_start, t.word_end, t.clip_frames, fps);
     t.e_star = t.s_star + t.clip_frames;

@@ -4,7 +4,6 @@
 // and the profile τ are built by ops::JmiPlanBuilder (host/ops/jmi.h) from these records.
 #include <vector>
 
-
 namespace sigcl::jmi {
 
 // The paper's defaults (docs/design.md#jmi); every other default refers to these.

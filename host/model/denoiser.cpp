@@ -134,8 +134,7 @@ void Denoiser::predict(const Conditioning& cond, const cl::Buffer& x_t,
   ops::linear(ctx_, weights_.motion_in, dense(B * N, x_t, ws.h));
   ops::film_concat(ctx_, ws.h, cond.gamma_beta, cond.c, weights_.pe, ws.seq, B, N, cfg.d_motion,
                    cfg.d_cond());
-  ops::token_row(ctx_, temb.rows, temb_row, temb_stride, cond.global, weights_.pe, ws.seq, B, N,
-                 D);
+  ops::token_row(ctx_, temb.rows, temb_row, temb_stride, cond.global, weights_.pe, ws.seq, B, N, D);
 
   ops::AttentionArgs attn;
   attn.windows = B;

@@ -14,8 +14,8 @@ namespace sigcl::model {
 
 // What condition() leaves on the device for every step of one generation.
 struct Conditioning {
-  int batch = 0;   // B
-  int frames = 0;  // N
+  int batch = 0;          // B
+  int frames = 0;         // N
   cl::Buffer gamma_beta;  // [B·N, 2·d_motion]
   cl::Buffer c;           // [B·N, d_audio + d_text]
   cl::Buffer global;      // [B, d_model]: global_proj(g)

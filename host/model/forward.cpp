@@ -60,15 +60,15 @@ ForwardInputs read_forward_inputs(const io::NpzReader& npz, const model_io::Conf
   in.frames = static_cast<int>(x.shape[1]);
   const std::size_t B = in.batch, N = in.frames;
   in.x_t = finite_floats(x, "x_t");
-  in.timestep = ids_in_range(input(npz, "timestep", {B}, "[B]"), "timestep",
-                             cfg.diffusion_steps, "a diffusion step");
-  in.audio = finite_floats(
-      input(npz, "audio", {B, N * cfg.samples_per_frame}, "[B, N·S]"), "audio");
+  in.timestep = ids_in_range(input(npz, "timestep", {B}, "[B]"), "timestep", cfg.diffusion_steps,
+                             "a diffusion step");
+  in.audio =
+      finite_floats(input(npz, "audio", {B, N * cfg.samples_per_frame}, "[B, N·S]"), "audio");
   in.text_tokens = ids_in_range(input(npz, "text_tokens", {B, N}, "[B, N]"), "text_tokens",
                                 cfg.vocab_size, "a token id");
-  in.global_embedding = finite_floats(
-      input(npz, "global_embedding", {B, std::size_t(cfg.d_global)}, "[B, d_global]"),
-      "global_embedding");
+  in.global_embedding =
+      finite_floats(input(npz, "global_embedding", {B, std::size_t(cfg.d_global)}, "[B, d_global]"),
+                    "global_embedding");
   return in;
 }
 

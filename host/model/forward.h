@@ -10,12 +10,12 @@
 namespace sigcl::model {
 
 struct ForwardInputs {
-  int batch = 0, frames = 0;  // B, N
-  std::vector<float> x_t;                // [B, N, C]
-  std::vector<std::int32_t> timestep;    // [B], each in [0, T)
-  std::vector<float> audio;              // [B, N·S]
-  std::vector<std::int32_t> text_tokens; // [B, N], each in [0, vocab)
-  std::vector<float> global_embedding;   // [B, d_global]
+  int batch = 0, frames = 0;              // B, N
+  std::vector<float> x_t;                 // [B, N, C]
+  std::vector<std::int32_t> timestep;     // [B], each in [0, T)
+  std::vector<float> audio;               // [B, N·S]
+  std::vector<std::int32_t> text_tokens;  // [B, N], each in [0, vocab)
+  std::vector<float> global_embedding;    // [B, d_global]
 };
 
 // Reads `x_t`, `timestep`, `audio`, `text_tokens`, `global_embedding` and checks every shape,

@@ -37,8 +37,7 @@ DeviceWeights upload_weights(cl::Context& ctx, const model_io::Model& m) {
   for (int l = 0; l < m.config.n_layers; ++l) {
     const std::string p = "encoder.layers." + std::to_string(l) + ".";
     EncoderLayerWeights layer;
-    layer.in_proj =
-        linear(ctx, m, p + "self_attn.in_proj_weight", p + "self_attn.in_proj_bias");
+    layer.in_proj = linear(ctx, m, p + "self_attn.in_proj_weight", p + "self_attn.in_proj_bias");
     layer.out_proj = linear(ctx, m, p + "self_attn.out_proj");
     layer.linear1 = linear(ctx, m, p + "linear1");
     layer.linear2 = linear(ctx, m, p + "linear2");
@@ -49,7 +48,8 @@ DeviceWeights upload_weights(cl::Context& ctx, const model_io::Model& m) {
     w.layers.push_back(std::move(layer));
   }
   for (const auto& conv : m.audio_convs)
-    w.audio_convs.push_back({conv, upload_tensor(ctx, *conv.weight), upload_tensor(ctx, *conv.bias)});
+    w.audio_convs.push_back(
+        {conv, upload_tensor(ctx, *conv.weight), upload_tensor(ctx, *conv.bias)});
   w.text_emb = upload_tensor(ctx, m.tensor("text_emb.weight"));
   w.pe = upload_tensor(ctx, m.tensor("pe"));
   w.motion_mean = upload_tensor(ctx, m.tensor("motion_mean"));

@@ -22,8 +22,8 @@ struct DeviceWeights {
   ops::PackedLinear motion_in, film_in, film_out, time_in, time_out, global_proj, motion_out;
   std::vector<EncoderLayerWeights> layers;
   std::vector<ConvWeights> audio_convs;
-  cl::Buffer text_emb;  // [vocab, d_text]
-  cl::Buffer pe;        // [pe_rows, d_model]
+  cl::Buffer text_emb;                 // [vocab, d_text]
+  cl::Buffer pe;                       // [pe_rows, d_model]
   cl::Buffer motion_mean, motion_std;  // [C]
 };
 

@@ -32,7 +32,8 @@ double number(const std::string& s, const std::string& where) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != s.size() || !std::isfinite(v)) fail_input(where, "expected a finite number, got " + quoted(s));
+  if (used != s.size() || !std::isfinite(v))
+    fail_input(where, "expected a finite number, got " + quoted(s));
   return v;
 }
 
@@ -55,16 +56,19 @@ RestSkeleton parse_rest_skeleton_csv(const std::string& text, const std::string&
       header = true;
       continue;
     }
-    if (cells.size() != 6) fail_input(where, "expected 6 columns, got " + std::to_string(cells.size()));
+    if (cells.size() != 6)
+      fail_input(where, "expected 6 columns, got " + std::to_string(cells.size()));
     const double idx = number(cells[0], where);
     const int j = static_cast<int>(idx);
-    if (idx != j || j < 0 || j >= kJoints) fail_input(where, "joint index " + cells[0] + " is not in 0..54");
+    if (idx != j || j < 0 || j >= kJoints)
+      fail_input(where, "joint index " + cells[0] + " is not in 0..54");
     if (seen[j]) fail_input(where, "joint " + cells[0] + " appears twice");
     if (cells[1] != joint_names()[j])
-      fail_input(where, "joint " + cells[0] + " is " + quoted(cells[1]) + ", expected " + joint_names()[j]);
+      fail_input(where, "joint " + cells[0] + " is " + quoted(cells[1]) + ", expected " +
+                            joint_names()[j]);
     if (number(cells[2], where) != joint_parents()[j])
       fail_input(where, "parent of " + cells[1] + " is " + cells[2] + ", expected " +
-                                std::to_string(joint_parents()[j]));
+                            std::to_string(joint_parents()[j]));
     sk.joints[j] = {number(cells[3], where), number(cells[4], where), number(cells[5], where)};
     seen[j] = true;
   }
@@ -74,8 +78,8 @@ RestSkeleton parse_rest_skeleton_csv(const std::string& text, const std::string&
 }
 
 const RestSkeleton& neutral_rest_skeleton() {
-  static const RestSkeleton sk =
-      parse_rest_skeleton_csv(kSmplxNeutralJointsCsv, "data/smplx_neutral_joints.csv (neutral SMPL-X, derived)");
+  static const RestSkeleton sk = parse_rest_skeleton_csv(
+      kSmplxNeutralJointsCsv, "data/smplx_neutral_joints.csv (neutral SMPL-X, derived)");
   return sk;
 }
 

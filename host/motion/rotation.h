@@ -7,7 +7,7 @@
 namespace sigcl::motion {
 
 using Vec3 = std::array<double, 3>;
-using Mat3 = std::array<double, 9>;   // row-major
+using Mat3 = std::array<double, 9>;  // row-major
 using Rot6d = std::array<double, 6>;
 
 struct Quat {  // unit quaternion w + xi + yj + zk

@@ -6,12 +6,12 @@
 
 namespace sigcl::motion {
 
-constexpr int kJoints = 55;      // J
-constexpr int kRot6d = 6;        // channels per joint
-constexpr int kRotChannels = kJoints * kRot6d;  // 6J = 330: the part JMI may edit
-constexpr int kTransOffset = kRotChannels;      // root translation xyz
+constexpr int kJoints = 55;                       // J
+constexpr int kRot6d = 6;                         // channels per joint
+constexpr int kRotChannels = kJoints * kRot6d;    // 6J = 330: the part JMI may edit
+constexpr int kTransOffset = kRotChannels;        // root translation xyz
 constexpr int kContactOffset = kRotChannels + 3;  // L-ankle, R-ankle, L-foot, R-foot
-constexpr int kFeatures = kRotChannels + 3 + 4;  // C = 337
+constexpr int kFeatures = kRotChannels + 3 + 4;   // C = 337
 constexpr int kFps = 30;
 // Joints whose contact flags fill the last 4 features, in that order (ankles, then feet).
 constexpr std::array<int, 4> kContactJoints = {7, 8, 10, 11};

@@ -51,13 +51,16 @@ PoseTrack resample_clip(const PoseTrack& in, double src_fps, double dst_fps) {
     for (int j = 0; j < kJoints; ++j) {
       const double* a = &in.poses[static_cast<std::size_t>(f0) * kPoseWidth + 3 * j];
       const double* b = &in.poses[static_cast<std::size_t>(f1) * kPoseWidth + 3 * j];
-      const Quat q = slerp(axis_angle_to_quat({a[0], a[1], a[2]}), axis_angle_to_quat({b[0], b[1], b[2]}), w);
+      const Quat q =
+          slerp(axis_angle_to_quat({a[0], a[1], a[2]}), axis_angle_to_quat({b[0], b[1], b[2]}), w);
       const Vec3 aa = quat_to_axis_angle(q);
-      for (int c = 0; c < 3; ++c) out.poses[static_cast<std::size_t>(i) * kPoseWidth + 3 * j + c] = aa[c];
+      for (int c = 0; c < 3; ++c)
+        out.poses[static_cast<std::size_t>(i) * kPoseWidth + 3 * j + c] = aa[c];
     }
     for (int c = 0; c < 3; ++c)
       out.trans[3 * static_cast<std::size_t>(i) + c] =
-          has_trans ? (1 - w) * in.trans[3 * static_cast<std::size_t>(f0) + c] + w * in.trans[3 * static_cast<std::size_t>(f1) + c]
+          has_trans ? (1 - w) * in.trans[3 * static_cast<std::size_t>(f0) + c] +
+                          w * in.trans[3 * static_cast<std::size_t>(f1) + c]
                     : 0.0;
   }
   return out;

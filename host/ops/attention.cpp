@@ -11,8 +11,8 @@
 namespace sigcl::ops {
 namespace {
 
-constexpr int kQueryVectors = 2;                   // ATT_QV of kernels/attention.cl
-constexpr int kQueriesPerItem = 16 * kQueryVectors;  // its ATT_QB
+constexpr int kQueryVectors = 2;                        // ATT_QV of kernels/attention.cl
+constexpr int kQueriesPerItem = 16 * kQueryVectors;     // its ATT_QB
 constexpr const char* kTuningVersion = "attention.v1";  // bump when a kernel changes
 
 // Keys per local tile of attention_group: K and V tiles of 8 KB each at any head dim ≤ 64

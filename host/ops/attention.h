@@ -14,8 +14,8 @@ struct AttentionArgs {
   int tokens = 0;   // L, tokens per window (rows b·L … b·L + L − 1 of qkv and out)
   int heads = 0;
   int head_dim = 0;  // hd; D = heads · hd
-  MatrixView qkv;   // [B·L, 3D], rows [Q | K | V] (torch in_proj order)
-  MatrixView out;   // [B·L, D], head h in columns h·hd …
+  MatrixView qkv;    // [B·L, 3D], rows [Q | K | V] (torch in_proj order)
+  MatrixView out;    // [B·L, D], head h in columns h·hd …
 };
 
 // cpu: kernels/attention.cl, one work-item per 32 queries, no local memory (CPUs).

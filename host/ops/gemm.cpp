@@ -82,8 +82,8 @@ PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, in
   std::optional<GemmVariant> forced = options.variant ? options.variant : forced_variant_from_env();
   if (forced) {
     if (!detail::gemm_variant_supported(ctx.device(), *forced))
-      throw InputError(std::string("GEMM variant ") + variant_name(*forced) +
-                       " cannot run on " + ctx.device().name);
+      throw InputError(std::string("GEMM variant ") + variant_name(*forced) + " cannot run on " +
+                       ctx.device().name);
     layer.variant.fill(*forced);
     if (const auto& geometry = options.tiled) {
       if (*forced != GemmVariant::tiled || !geometry->valid())

@@ -59,9 +59,9 @@ struct LinearArgs {
 
 struct PackedLinear {
   int N = 0, K = 0;
-  std::array<GemmVariant, kGemmBuckets> variant{};  // the choice per M bucket
+  std::array<GemmVariant, kGemmBuckets> variant{};    // the choice per M bucket
   std::array<GemmTiledConfig, kGemmBuckets> tiled{};  // the tiled geometry per M bucket
-  int panel_width = 32;  // output columns per packed panel (cpu)
+  int panel_width = 32;                               // output columns per packed panel (cpu)
   cl::Buffer panels;  // [ceil(N/panel_width)][K][panel_width], zero past N (cpu)
   cl::Buffer plain;   // [N][K] as given (tiled, clblast)
   cl::Buffer bias;    // [ceil(N/32)·32], zero past N (all); b = nullptr gives zeros

@@ -11,7 +11,7 @@
 namespace sigcl::ops::detail {
 namespace {
 
-constexpr int kCpuRows = 12;     // GEMM_MR: rows per register tile
+constexpr int kCpuRows = 12;  // GEMM_MR: rows per register tile
 
 // Leading dimensions resolved (0 = dense) and the residual's buffer or a null handle.
 struct Views {
@@ -51,9 +51,7 @@ CpuBlocking cpu_blocking(const cl::DeviceInfo& device, int M, int N, int K, int 
   const int panels = (N + panel_width - 1) / panel_width;
   int rb = std::min(8, row_blocks), pp = std::min(8, panels);
   const long want = 8L * std::max<std::uint32_t>(1, device.compute_units);
-  auto items = [&] {
-    return long((row_blocks + rb - 1) / rb) * ((panels + pp - 1) / pp);
-  };
+  auto items = [&] { return long((row_blocks + rb - 1) / rb) * ((panels + pp - 1) / pp); };
   while (items() < want && (rb > 1 || pp > 1)) {
     if (rb >= pp)
       rb = (rb + 1) / 2;
@@ -73,8 +71,8 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
   const std::size_t gx = (panels + b.panels_per_item - 1) / b.panels_per_item;
   const std::size_t gy = (a.M + b.rows_per_item - 1) / b.rows_per_item;
   cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu",
-                                    "-DGEMM_MR=" + std::to_string(kCpuRows) + " -DGEMM_NV=" +
-                                        std::to_string(layer.panel_width / 16));
+                                    "-DGEMM_MR=" + std::to_string(kCpuRows) +
+                                        " -DGEMM_NV=" + std::to_string(layer.panel_width / 16));
   k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.panels, layer.bias, v.y, v.y_off, v.ldy,
          v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item, b.k_block);
   ctx.launch(k, cl::Range(gx, gy), cl::Range(1, 1), "gemm_cpu");

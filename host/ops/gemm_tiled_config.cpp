@@ -29,8 +29,8 @@ std::size_t GemmTiledConfig::local_bytes() const {
 
 bool GemmTiledConfig::valid() const {
   return mwg > 0 && nwg > 0 && kwg > 0 && mdimc > 0 && ndimc > 0 && mwg % mdimc == 0 &&
-         nwg % ndimc == 0 && (stage == 0 || stage == 1) &&
-         (vwk == 1 || vwk == 2 || vwk == 4) && kwg % vwk == 0;
+         nwg % ndimc == 0 && (stage == 0 || stage == 1) && (vwk == 1 || vwk == 2 || vwk == 4) &&
+         kwg % vwk == 0;
 }
 
 std::optional<GemmTiledConfig> parse_tiled_config(const std::string& name) {
@@ -50,12 +50,9 @@ std::optional<GemmTiledConfig> parse_tiled_config(const std::string& name) {
 
 const std::vector<GemmTiledConfig>& gemm_tiled_configs() {
   //                                                mwg  nwg kwg mdimc ndimc vwk stage
-  static const std::vector<GemmTiledConfig> all = {{64, 64, 16, 16, 16, 1, 1},
-                                                   {64, 64, 16, 16, 16, 4, 1},
-                                                   {128, 128, 16, 16, 16, 4, 1},
-                                                   {32, 32, 16, 8, 8, 4, 1},
-                                                   {64, 64, 32, 8, 8, 2, 1},
-                                                   {32, 32, 1, 8, 8, 1, 0}};
+  static const std::vector<GemmTiledConfig> all = {
+      {64, 64, 16, 16, 16, 1, 1}, {64, 64, 16, 16, 16, 4, 1}, {128, 128, 16, 16, 16, 4, 1},
+      {32, 32, 16, 8, 8, 4, 1},   {64, 64, 32, 8, 8, 2, 1},   {32, 32, 1, 8, 8, 1, 0}};
   return all;
 }
 

@@ -12,11 +12,11 @@
 namespace sigcl::ops {
 
 struct GemmTiledConfig {
-  int mwg = 64, nwg = 64;     // rows × columns of Y per work-group
-  int kwg = 16;               // K step staged per barrier pair
+  int mwg = 64, nwg = 64;      // rows × columns of Y per work-group
+  int kwg = 16;                // K step staged per barrier pair
   int mdimc = 16, ndimc = 16;  // work-items along M and N
-  int vwk = 1;                // vector width of the loads along K (1, 2, 4; staged tiles only)
-  int stage = 1;              // 1: X and W tiles through local memory, 0: from global
+  int vwk = 1;                 // vector width of the loads along K (1, 2, 4; staged tiles only)
+  int stage = 1;               // 1: X and W tiles through local memory, 0: from global
 
   // The -D options of gemm_tiled.cl.
   std::string options() const;

@@ -37,8 +37,7 @@ std::vector<GemmCandidate> candidates(const cl::DeviceInfo& device) {
   return out;
 }
 
-void run(cl::Context& ctx, const GemmCandidate& c, const PackedLinear& layer,
-         const LinearArgs& a) {
+void run(cl::Context& ctx, const GemmCandidate& c, const PackedLinear& layer, const LinearArgs& a) {
   if (c.variant == GemmVariant::tiled)
     launch_gemm_tiled(ctx, layer, a, c.tiled);
   else

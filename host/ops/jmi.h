@@ -32,7 +32,7 @@ struct JmiPlan {
   int batch = 0;   // B
   int window = 0;  // W
   int joints = motion::kJoints;
-  float lambda = 0;  // λ_inj of the request, for every segment
+  float lambda = 0;                           // λ_inj of the request, for every segment
   std::vector<std::int32_t> window_segments;  // [B+1] CSR over segments, per window in order
   std::vector<std::int32_t> segments;         // [S, kJmiSegmentInts]
   std::vector<std::int32_t> runs;             // [R, 2]: active channels [c0, c1) per mask

@@ -38,8 +38,8 @@ namespace {
 
 std::array<std::size_t, 3> max_work_item_sizes(const cl::DeviceInfo& device) {
   cl_uint dims = 0;
-  SIGCL_CL(clGetDeviceInfo(device.id, CL_DEVICE_MAX_WORK_ITEM_DIMENSIONS, sizeof(dims), &dims,
-                           nullptr));
+  SIGCL_CL(
+      clGetDeviceInfo(device.id, CL_DEVICE_MAX_WORK_ITEM_DIMENSIONS, sizeof(dims), &dims, nullptr));
   std::vector<std::size_t> sizes(dims);
   SIGCL_CL(clGetDeviceInfo(device.id, CL_DEVICE_MAX_WORK_ITEM_SIZES, dims * sizeof(std::size_t),
                            sizes.data(), nullptr));

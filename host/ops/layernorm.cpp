@@ -26,13 +26,13 @@ std::size_t group_local(const cl::Context& ctx, int D) {
 }
 
 void run_variant(cl::Context& ctx, LayerNormVariant v, const cl::Buffer& x, const cl::Buffer* r,
-                 const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out,
-                 int rows, int D, float eps) {
+                 const cl::Buffer& gamma, const cl::Buffer& beta, const cl::Buffer& out, int rows,
+                 int D, float eps) {
   if (v == LayerNormVariant::group) {
     const std::size_t l = group_local(ctx, D), cols = (std::size_t(D) + l - 1) / l;
-    cl::Kernel& k = ctx.cached_kernel(
-        "layernorm.cl", "layernorm_group",
-        "-DLN_LOCAL=" + std::to_string(l) + " -DLN_COLS=" + std::to_string(cols));
+    cl::Kernel& k =
+        ctx.cached_kernel("layernorm.cl", "layernorm_group",
+                          "-DLN_LOCAL=" + std::to_string(l) + " -DLN_COLS=" + std::to_string(cols));
     k.args(rows, D, eps, r ? 1 : 0, x, r ? *r : x, gamma, beta, out);
     launch_checked(ctx, k, cl::Range(std::size_t(rows) * l), cl::Range(l), "layernorm_group");
     return;

@@ -14,7 +14,8 @@ double time_variant(cl::Context& ctx, const VariantCandidate& c, double best_so_
   limits.min_total_seconds = 0;
   limits.min_repeats = limits.max_repeats = 3;
   limits.give_up_above = 3 * best_so_far;
-  return cl::time_runs(ctx, c.run, limits, c.warm_up ? c.warm_up : std::function<void()>([] {})).median_seconds;
+  return cl::time_runs(ctx, c.run, limits, c.warm_up ? c.warm_up : std::function<void()>([] {}))
+      .median_seconds;
 }
 
 int tune_variant(cl::Context& ctx, const std::string& key,

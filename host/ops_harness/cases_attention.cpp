@@ -25,8 +25,7 @@ struct AttentionFixture {
   std::vector<float> qkv, out_init;
   cl::Buffer dqkv, dout;
 
-  AttentionFixture(cl::Context& ctx, const AttentionSpec& s)
-      : spec(s), D(s.heads * s.head_dim) {
+  AttentionFixture(cl::Context& ctx, const AttentionSpec& s) : spec(s), D(s.heads * s.head_dim) {
     ld_qkv = s.strided ? 3 * D + 5 : 3 * D;
     ld_out = s.strided ? D + 3 : D;
     qkv_off = s.strided ? 11 : 0;
@@ -58,8 +57,8 @@ Mat slice(const AttentionFixture& f, int b, int h, int part) {
   Mat m(s.tokens, s.head_dim);
   for (int t = 0; t < s.tokens; ++t)
     for (int d = 0; d < s.head_dim; ++d)
-      m(t, d) = f.qkv[f.qkv_off + (long(b) * s.tokens + t) * f.ld_qkv + part * f.D +
-                      h * s.head_dim + d];
+      m(t, d) =
+          f.qkv[f.qkv_off + (long(b) * s.tokens + t) * f.ld_qkv + part * f.D + h * s.head_dim + d];
   return m;
 }
 
@@ -84,8 +83,7 @@ OpCheck check(cl::Context& ctx, const AttentionFixture& f) {
       for (int t = 0; t < s.tokens; ++t)
         for (int d = 0; d < s.head_dim; ++d) {
           want.push_back(float(o(t, d)));
-          got.push_back(
-              out[f.out_off + (long(b) * s.tokens + t) * f.ld_out + h * s.head_dim + d]);
+          got.push_back(out[f.out_off + (long(b) * s.tokens + t) * f.ld_out + h * s.head_dim + d]);
         }
     }
   // Scores carry float32 rounding of their own size (|s|·6e-8), which exp turns into relative

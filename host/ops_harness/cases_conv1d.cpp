@@ -2,8 +2,8 @@
 // and over the paper's whole audio-encoder stack.
 #include <cmath>
 
-#include "host/ops_harness/case_support.h"
 #include "host/ops/conv1d.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {

@@ -1,6 +1,6 @@
 // Harness cases for embedding / gather_rows: a scalar reference row by row.
-#include "host/ops_harness/case_support.h"
 #include "host/ops/embedding.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {

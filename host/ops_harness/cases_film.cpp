@@ -1,6 +1,6 @@
 // Harness cases for film_concat / token_row: scalar references that write every row of seq.
-#include "host/ops_harness/case_support.h"
 #include "host/ops/film.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {
@@ -71,7 +71,8 @@ OpCase token_case(int B, int N, int D, bool shared) {
           for (int b = 0; b < B; ++b)
             for (int j = 0; j < D; ++j)
               ref[std::size_t(b) * (N + 1) * D + j] =
-                  temb[std::size_t(shared ? temb_row : b) * D + j] + gproj[std::size_t(b) * D + j] + pe[j];
+                  temb[std::size_t(shared ? temb_row : b) * D + j] + gproj[std::size_t(b) * D + j] +
+                  pe[j];
           return relative_check(ctx.download<float>((*bufs)[3], seq_n), ref, 1e-6);
         };
         return p;

@@ -105,9 +105,10 @@ OpCheck check(cl::Context& ctx, const GemmFixture& f) {
   RowMajor X(rows.size(), s.K);
   for (std::size_t i = 0; i < rows.size(); ++i)
     for (int k = 0; k < s.K; ++k) X(i, k) = f.x[l.x_off + std::size_t(rows[i]) * l.ldx + k];
-  const RowMajor W = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic,
-                                                    Eigen::RowMajor>>(f.W.data(), s.N, s.K)
-                         .cast<double>();
+  const RowMajor W =
+      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          f.W.data(), s.N, s.K)
+          .cast<double>();
   const RowMajor ref = X * W.transpose();
   std::vector<float> got, want;
   for (std::size_t i = 0; i < rows.size(); ++i)
@@ -178,7 +179,7 @@ std::vector<OpCase> gemm_cases() {
   // candidate and the tuned choice. Their tests compare 64 rows spread over M.
   const int transformer[4][2] = {{1536, 512}, {512, 512}, {1024, 512}, {512, 1024}};
   const std::optional<GemmVariant> each[] = {std::nullopt, GemmVariant::cpu, GemmVariant::tiled,
-                                              GemmVariant::clblast};
+                                             GemmVariant::clblast};
   for (auto [n, k] : transformer)
     for (auto v : each) cases.push_back(make_case({1576, n, k, v, A::none, false, false, 64}));
   // The tuned choice with the model's epilogues: QKV, out-projection + residual, FF1 + GELU,

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "host/ops_harness/case_support.h"
 #include "host/ops/handshake.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {

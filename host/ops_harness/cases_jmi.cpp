@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "host/ops_harness/case_support.h"
 #include "host/ops/jmi.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {

@@ -1,8 +1,8 @@
 // Harness cases for layernorm / add_layernorm: a float64 scalar reference per row.
 #include <cmath>
 
-#include "host/ops_harness/case_support.h"
 #include "host/ops/layernorm.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {

@@ -2,9 +2,9 @@
 // literal DDIM formula of docs/sampling.md as references.
 #include <cmath>
 
-#include "host/ops_harness/case_support.h"
 #include "host/ops/ddim.h"
 #include "host/ops/philox_host.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {

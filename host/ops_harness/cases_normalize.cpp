@@ -1,6 +1,6 @@
 // Harness cases for normalise / denormalise: a scalar reference per element.
-#include "host/ops_harness/harness.h"
 #include "host/ops/normalize.h"
+#include "host/ops_harness/harness.h"
 
 namespace sigcl::ops {
 namespace {
@@ -41,9 +41,8 @@ OpCase make_case(bool inverse, int rows, int C) {
     auto [x, mean, std] = inputs();
     auto bufs = std::make_shared<std::array<cl::Buffer, 4>>(std::array<cl::Buffer, 4>{
         ctx.upload(x), ctx.upload(mean), ctx.upload(std), ctx.alloc(x.size() * sizeof(float))});
-    return std::function<void()>([&ctx, bufs, run] {
-      run(ctx, (*bufs)[0], (*bufs)[1], (*bufs)[2], (*bufs)[3]);
-    });
+    return std::function<void()>(
+        [&ctx, bufs, run] { run(ctx, (*bufs)[0], (*bufs)[1], (*bufs)[2], (*bufs)[3]); });
   };
   return c;
 }

@@ -1,6 +1,6 @@
 // Harness cases for copy_window_rows / concat_cols: scalar references over the index maps.
-#include "host/ops_harness/case_support.h"
 #include "host/ops/slices.h"
+#include "host/ops_harness/case_support.h"
 
 namespace sigcl::ops {
 namespace {

@@ -82,8 +82,8 @@ Peak measure_peak(cl::Context& ctx) {
   {
     // CPUs: one work-item per group running explicit float16 chains; GPUs: many items per group.
     const std::size_t local = cpu ? 1 : 128;
-    const std::size_t global = cpu ? std::size_t(dev.compute_units) * 32
-                                   : std::size_t(dev.compute_units) * 2048;
+    const std::size_t global =
+        cpu ? std::size_t(dev.compute_units) * 32 : std::size_t(dev.compute_units) * 2048;
     cl::Buffer out = ctx.alloc(global * sizeof(float));
     cl::Kernel& k = ctx.cached_kernel("peak.cl", "peak_fma");
     int iterations = 256;

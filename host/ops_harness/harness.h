@@ -22,8 +22,8 @@ struct OpCheck {
 };
 
 struct OpCase {
-  std::string op;     // op name, as `--op` selects it
-  std::string shape;  // human-readable shape, e.g. "m=197 n=512 k=512 gelu"
+  std::string op;                    // op name, as `--op` selects it
+  std::string shape;                 // human-readable shape, e.g. "m=197 n=512 k=512 gelu"
   std::map<std::string, long> dims;  // machine-readable shape for JSON (m, n, k, …)
   // Runs the op and its reference on fresh inputs and compares them.
   std::function<OpCheck(cl::Context&)> test;

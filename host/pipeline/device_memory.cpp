@@ -34,7 +34,8 @@ class Tracker {
 
 }  // namespace
 
-BatchFootprint batch_footprint(const model_io::Config& c, int windows, int steps, std::uint64_t jmi_bytes) {
+BatchFootprint batch_footprint(const model_io::Config& c, int windows, int steps,
+                               std::uint64_t jmi_bytes) {
   const std::uint64_t B = std::max(windows, 0), W = c.window, S = c.samples_per_frame;
   const std::uint64_t K = std::max(steps, 0), d = c.d_model, C = c.feature_dim;
   const std::uint64_t rows = B * W, rows1 = B * (W + 1);
@@ -57,8 +58,8 @@ BatchFootprint batch_footprint(const model_io::Config& c, int windows, int steps
     length = span < std::uint64_t(conv.kernel) ? 0 : (span - conv.kernel) / conv.stride + 1;
     const bool last = i + 1 == c.audio_convs.size();
     const std::uint64_t y = last ? 0 : t.alloc(B * conv.out_channels * length * kFloat);
-    const std::uint64_t cout16 = (conv.out_channels + kConvChannelsPerItem - 1) / kConvChannelsPerItem *
-                                 kConvChannelsPerItem;
+    const std::uint64_t cout16 = (conv.out_channels + kConvChannelsPerItem - 1) /
+                                 kConvChannelsPerItem * kConvChannelsPerItem;
     t.free(t.alloc((channels * conv.kernel + 1) * cout16 * kFloat));
     if (!last) {
       t.free(previous);
@@ -97,10 +98,14 @@ std::uint64_t jmi_batch_bytes(std::uint64_t tag_windows, int windows) {
 
 std::string bytes_text(std::uint64_t bytes) {
   char buf[48];
-  if (bytes < (1u << 10)) std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(bytes));
-  else if (bytes < (1u << 20)) std::snprintf(buf, sizeof buf, "%.1f KiB", bytes / 1024.0);
-  else if (bytes < (1ull << 30)) std::snprintf(buf, sizeof buf, "%.1f MiB", bytes / 1048576.0);
-  else std::snprintf(buf, sizeof buf, "%.2f GiB", bytes / 1073741824.0);
+  if (bytes < (1u << 10))
+    std::snprintf(buf, sizeof buf, "%llu B", static_cast<unsigned long long>(bytes));
+  else if (bytes < (1u << 20))
+    std::snprintf(buf, sizeof buf, "%.1f KiB", bytes / 1024.0);
+  else if (bytes < (1ull << 30))
+    std::snprintf(buf, sizeof buf, "%.1f MiB", bytes / 1048576.0);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f GiB", bytes / 1073741824.0);
   return buf;
 }
 
@@ -124,12 +129,14 @@ DeviceBudget device_budget(const cl::DeviceInfo& device) {
   return b;
 }
 
-BatchPlan plan_device_batches(const model_io::Config& c, int steps, const std::vector<UtteranceLoad>& utterances,
-                              std::uint64_t shared_jmi, std::uint64_t weights_bytes, const DeviceBudget& budget) {
+BatchPlan plan_device_batches(const model_io::Config& c, int steps,
+                              const std::vector<UtteranceLoad>& utterances,
+                              std::uint64_t shared_jmi, std::uint64_t weights_bytes,
+                              const DeviceBudget& budget) {
   if (weights_bytes >= budget.total_bytes)
-    throw cl::DeviceMemoryError("the model's weights need " + bytes_text(weights_bytes) + " on the device, " +
-                                "more than the " + bytes_text(budget.total_bytes) + " available (" + budget.source +
-                                ")");
+    throw cl::DeviceMemoryError(
+        "the model's weights need " + bytes_text(weights_bytes) + " on the device, " +
+        "more than the " + bytes_text(budget.total_bytes) + " available (" + budget.source + ")");
   const std::uint64_t room = budget.total_bytes - weights_bytes;
   struct Fit {
     bool ok;
@@ -147,12 +154,14 @@ BatchPlan plan_device_batches(const model_io::Config& c, int steps, const std::v
     const auto& ut = utterances[u];
     const Fit alone = fits(ut.windows, ut.tag_windows);
     if (!alone.ok)
-      throw cl::DeviceMemoryError(
-          ut.name + " needs " + bytes_text(alone.need.peak_bytes) + " on the device for its " +
-          std::to_string(ut.windows) + " windows (largest buffer " + bytes_text(alone.need.largest_buffer) +
-          ") beside the model's " + bytes_text(weights_bytes) + " of weights; the device has " +
-          bytes_text(budget.total_bytes) + " (" + budget.source + "), at most " +
-          bytes_text(budget.max_buffer_bytes) + " per buffer: split the audio into shorter utterances");
+      throw cl::DeviceMemoryError(ut.name + " needs " + bytes_text(alone.need.peak_bytes) +
+                                  " on the device for its " + std::to_string(ut.windows) +
+                                  " windows (largest buffer " +
+                                  bytes_text(alone.need.largest_buffer) + ") beside the model's " +
+                                  bytes_text(weights_bytes) + " of weights; the device has " +
+                                  bytes_text(budget.total_bytes) + " (" + budget.source +
+                                  "), at most " + bytes_text(budget.max_buffer_bytes) +
+                                  " per buffer: split the audio into shorter utterances");
     if (!plan.batches.empty() && fits(windows + ut.windows, tag_windows + ut.tag_windows).ok) {
       plan.batches.back().push_back(static_cast<int>(u));
       windows += ut.windows;
@@ -162,7 +171,8 @@ BatchPlan plan_device_batches(const model_io::Config& c, int steps, const std::v
       windows = ut.windows;
       tag_windows = ut.tag_windows;
     }
-    plan.peak_bytes = std::max(plan.peak_bytes, weights_bytes + fits(windows, tag_windows).need.peak_bytes);
+    plan.peak_bytes =
+        std::max(plan.peak_bytes, weights_bytes + fits(windows, tag_windows).need.peak_bytes);
   }
   return plan;
 }

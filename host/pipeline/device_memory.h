@@ -53,9 +53,9 @@ DeviceBudget device_budget(const cl::DeviceInfo& device);
 
 // One utterance as the planner sees it.
 struct UtteranceLoad {
-  int windows = 0;                  // K_w
-  std::uint64_t tag_windows = 0;    // Σ over its tags of K_w: the JMI segments it may add
-  std::string name;                 // for messages ("utterance 2 (talk.wav)")
+  int windows = 0;                // K_w
+  std::uint64_t tag_windows = 0;  // Σ over its tags of K_w: the JMI segments it may add
+  std::string name;               // for messages ("utterance 2 (talk.wav)")
 };
 
 struct BatchPlan {
@@ -65,8 +65,8 @@ struct BatchPlan {
 
 // Groups consecutive utterances into batches that each fit `budget` beside `weights_bytes` (one
 // batch when everything fits). `shared_jmi`: jmi_shared_bytes of the request, which every batch
-// uploads (0 when no JMI runs). Throws cl::DeviceMemoryError when the weights, or one utterance alone, do
-// not fit: the message says what it needs and what the device has.
+// uploads (0 when no JMI runs). Throws cl::DeviceMemoryError when the weights, or one utterance
+// alone, do not fit: the message says what it needs and what the device has.
 BatchPlan plan_device_batches(const model_io::Config& config, int steps,
                               const std::vector<UtteranceLoad>& utterances,
                               std::uint64_t shared_jmi, std::uint64_t weights_bytes,

@@ -52,9 +52,9 @@ class GestureCache {
     auto it = cache_.find(g.id);
     if (it != cache_.end()) return it->second;
     const io::MotionClip clip = bank_->load_clip(g);
-    const jmi::ActiveMask mask = g.mask ? jmi::manual_mask(*g.mask, clip.rot6d, clip.n_frames)
-                                        : jmi::compute_active_mask(clip.rot6d, clip.n_frames,
-                                                                   options_.mask);
+    const jmi::ActiveMask mask =
+        g.mask ? jmi::manual_mask(*g.mask, clip.rot6d, clip.n_frames)
+               : jmi::compute_active_mask(clip.rot6d, clip.n_frames, options_.mask);
     Gesture out;
     out.name = g.name.empty() ? g.id : g.name;
     out.frames = clip.n_frames;
@@ -84,9 +84,9 @@ void check_words_fit_audio(const std::vector<io::Word>& words, double seconds,
     for (const auto& [what, t] : {std::pair<const char*, double>{"starts", words[i].start},
                                   std::pair<const char*, double>{"ends", words[i].end}})
       if (t > seconds + kWordPastAudioSeconds)
-        io::fail_input(origin, "word " + std::to_string(i) + " " + io::quoted(words[i].text) + " " + what +
-                                   " at " + io::number_text(t) + " s, after the audio ends (" +
-                                   io::number_text(seconds) + " s)");
+        io::fail_input(origin, "word " + std::to_string(i) + " " + io::quoted(words[i].text) + " " +
+                                   what + " at " + io::number_text(t) +
+                                   " s, after the audio ends (" + io::number_text(seconds) + " s)");
 }
 
 std::string empty_mask_warning(const io::Gesture& g, const std::string& tag_where,
@@ -108,7 +108,8 @@ std::string summary_path(const std::string& npz_path) {
 void check_output_paths(const std::vector<UtteranceFiles>& files) {
   std::vector<std::string> seen;
   for (const auto& f : files) {
-    for (const std::string& path : {f.out, f.bvh, f.gltf, f.out.empty() ? "" : summary_path(f.out)}) {
+    for (const std::string& path :
+         {f.out, f.bvh, f.gltf, f.out.empty() ? "" : summary_path(f.out)}) {
       if (path.empty()) continue;
       const std::filesystem::path p(path);
       const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
@@ -185,8 +186,9 @@ PreparedRequest prepare_request(const model_io::Model& model,
           f.tags_bytes ? *f.tags_bytes : io::read_input_file(f.tags, io::kMaxJsonBytes), f.tags,
           pu.words.size());
     if (!f.tagged_transcript.empty())
-      tags = io::parse_tagged_transcript(io::read_input_file(f.tagged_transcript, io::kMaxTextBytes),
-                                         f.tagged_transcript, pu.words);
+      tags =
+          io::parse_tagged_transcript(io::read_input_file(f.tagged_transcript, io::kMaxTextBytes),
+                                      f.tagged_transcript, pu.words);
     if (!tags.empty() && !bank)
       throw InputError(f.where + ": gesture tags need a gesture bank (--bank DIR)");
     for (const auto& tag : tags) {
@@ -199,8 +201,7 @@ PreparedRequest prepare_request(const model_io::Model& model,
       inj.manual_mask = entry.manual;
       inj.active_joints = entry.active_joints;
       inj.empty_mask = entry.empty_mask && o.mode != JmiMode::all_joints;
-      if (inj.empty_mask)
-        prepared.warnings.push_back(empty_mask_warning(g, tag.where, o.mask));
+      if (inj.empty_mask) prepared.warnings.push_back(empty_mask_warning(g, tag.where, o.mask));
       if (tag.word) {
         inj.word_index = tag.word;
         inj.word = pu.words[*tag.word].text;
@@ -233,12 +234,10 @@ std::string summary_json(const PreparedRequest& prepared, const Result& result, 
   nlohmann::json gestures = nlohmann::json::array();
   for (std::size_t i = 0; i < pu.injected.size(); ++i) {
     const auto& inj = pu.injected[i];
-    nlohmann::json g = {{"gesture_id", inj.gesture_id},
-                        {"gesture_name", inj.gesture_name},
-                        {"tag", inj.tag_where},
-                        {"active_joints", inj.active_joints},
-                        {"manual_mask", inj.manual_mask},
-                        {"centre_seconds", 0.5 * (inj.start + inj.end)}};
+    nlohmann::json g = {
+        {"gesture_id", inj.gesture_id},   {"gesture_name", inj.gesture_name},
+        {"tag", inj.tag_where},           {"active_joints", inj.active_joints},
+        {"manual_mask", inj.manual_mask}, {"centre_seconds", 0.5 * (inj.start + inj.end)}};
     if (inj.word_index) {
       g["word_index"] = *inj.word_index;
       g["word"] = inj.word;
@@ -295,8 +294,10 @@ std::vector<std::string> write_outputs(const PreparedRequest& prepared, const Re
     const int L = prepared.request.utterances[u].frames;
     const motion::PoseTrack track = io::features_to_pose_track(out.motion, L);
     files.add(pu.files.out, io::beat2_npz(track).to_bytes());
-    if (!pu.files.bvh.empty()) files.add(pu.files.bvh, io::format_bvh(skeleton, track, motion::kFps));
-    if (!pu.files.gltf.empty()) files.add(pu.files.gltf, io::format_glb(skeleton, track, motion::kFps));
+    if (!pu.files.bvh.empty())
+      files.add(pu.files.bvh, io::format_bvh(skeleton, track, motion::kFps));
+    if (!pu.files.gltf.empty())
+      files.add(pu.files.gltf, io::format_glb(skeleton, track, motion::kFps));
 
     files.add(summary_path(pu.files.out), summary_json(prepared, result, u, info));
   }

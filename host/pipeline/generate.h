@@ -18,21 +18,21 @@ namespace sigcl::pipeline {
 // One utterance's files, as the command line or a manifest line names them.
 struct UtteranceFiles {
   std::string audio, words;
-  std::string tags;               // tags JSON, or
-  std::string tagged_transcript;  // the paper's inline-tagged transcript
-  std::string global_embedding;   // .npy, optional
-  std::string out;                // BEAT2 .npz to write
-  std::string bvh;                // optional
-  std::string gltf;               // optional .glb
+  std::string tags;                           // tags JSON, or
+  std::string tagged_transcript;              // the paper's inline-tagged transcript
+  std::string global_embedding;               // .npy, optional
+  std::string out;                            // BEAT2 .npz to write
+  std::string bvh;                            // optional
+  std::string gltf;                           // optional .glb
   std::optional<std::uint32_t> utterance_id;  // noise key word (default: its position)
-  std::string where;              // "manifest.jsonl: line 3", for messages
+  std::string where;                          // "manifest.jsonl: line 3", for messages
   // A file's contents handed over in memory (the library API): read instead of the file, the
   // path above still names it in messages. Same parsers and checks as a file.
   std::optional<std::string> audio_bytes, words_bytes, tags_bytes, global_embedding_bytes;
 };
 
 struct GenerateOptions {
-  std::string bank;  // gesture bank folder (needed when any utterance has tags)
+  std::string bank;                      // gesture bank folder (needed when any utterance has tags)
   std::optional<std::string> bank_json;  // bank.json's text in memory; its files are in `bank`
   // As Request's (pipeline.h), which they fill.
   int steps = sampler::kDefaultSteps;

@@ -15,8 +15,7 @@ namespace sigcl::pipeline {
 constexpr std::size_t kMaxManifestLines = 10000;
 
 std::vector<UtteranceFiles> parse_manifest(const std::string& text, const std::string& origin,
-                                           const std::string& base_dir,
-                                           const std::string& out_dir);
+                                           const std::string& base_dir, const std::string& out_dir);
 std::vector<UtteranceFiles> load_manifest(const std::string& path, const std::string& out_dir);
 
 }  // namespace sigcl::pipeline

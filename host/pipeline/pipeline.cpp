@@ -37,11 +37,12 @@ bool all_finite(const std::vector<float>& v) {
 
 void validate(const Request& r, const model_io::Config& cfg) {
   require(!r.utterances.empty(), "a request needs at least one utterance");
-  require(r.steps >= 1 && r.steps <= cfg.diffusion_steps,
-          "steps must be in [1, " + std::to_string(cfg.diffusion_steps) + "], got " +
-              std::to_string(r.steps));
+  require(r.steps >= 1 && r.steps <= cfg.diffusion_steps, "steps must be in [1, " +
+                                                              std::to_string(cfg.diffusion_steps) +
+                                                              "], got " + std::to_string(r.steps));
   require(r.eta >= 0 && std::isfinite(r.eta), "eta must be ≥ 0, got " + std::to_string(r.eta));
-  require(r.lambda >= 0 && r.lambda <= 1, "lambda must be in [0, 1], got " + std::to_string(r.lambda));
+  require(r.lambda >= 0 && r.lambda <= 1,
+          "lambda must be in [0, 1], got " + std::to_string(r.lambda));
   require(r.blend >= 0, "blend must be ≥ 0 frames, got " + std::to_string(r.blend));
   for (std::size_t g = 0; g < r.gestures.size(); ++g) {
     const auto& gs = r.gestures[g];
@@ -88,11 +89,11 @@ void validate(const Request& r, const model_io::Config& cfg) {
 // Per-window conditioning on the host: audio samples, frame tokens and the global embedding of
 // the frames each window covers, silence / PAD / zeros past the utterance's end.
 struct WindowInputs {
-  std::vector<float> audio;            // [B, W·S]
-  std::vector<std::int32_t> tokens;    // [B, W]
-  std::vector<float> global;           // [B, d_global]
+  std::vector<float> audio;                              // [B, W·S]
+  std::vector<std::int32_t> tokens;                      // [B, W]
+  std::vector<float> global;                             // [B, d_global]
   std::vector<std::int32_t> window_index, utterance_id;  // [B]
-  std::vector<std::int32_t> pairs;     // [P, 2]
+  std::vector<std::int32_t> pairs;                       // [P, 2]
 };
 
 WindowInputs window_inputs(const Request& r, const std::vector<int>& sel,
@@ -132,12 +133,14 @@ const model_io::Model& weights_fit(cl::Context& ctx, const model_io::Model& mode
     if (bytes > largest) largest = bytes, largest_name = spec.name;
   }
   if (total >= budget.total_bytes)
-    throw cl::DeviceMemoryError(model.path + ": the model's weights need at least " + bytes_text(total) +
-                                " on the device, more than the " + bytes_text(budget.total_bytes) +
-                                " available (" + budget.source + ")");
+    throw cl::DeviceMemoryError(model.path + ": the model's weights need at least " +
+                                bytes_text(total) + " on the device, more than the " +
+                                bytes_text(budget.total_bytes) + " available (" + budget.source +
+                                ")");
   if (largest > budget.max_buffer_bytes)
-    throw cl::DeviceMemoryError(model.path + ": tensor '" + largest_name + "' needs one device buffer of " +
-                                bytes_text(largest) + ", more than the " + bytes_text(budget.max_buffer_bytes) +
+    throw cl::DeviceMemoryError(model.path + ": tensor '" + largest_name +
+                                "' needs one device buffer of " + bytes_text(largest) +
+                                ", more than the " + bytes_text(budget.max_buffer_bytes) +
                                 " the device allows per buffer (CL_DEVICE_MAX_MEM_ALLOC_SIZE)");
   return model;
 }
@@ -235,7 +238,8 @@ Result Pipeline::run(const Request& r, const std::function<void(int, int)>& prog
   const int total = r.steps * result.device_batches;
   for (int b = 0; b < result.device_batches; ++b) {
     std::function<void(int, int)> step;
-    if (progress) step = [&progress, b, total, k = r.steps](int done, int) { progress(b * k + done, total); };
+    if (progress)
+      step = [&progress, b, total, k = r.steps](int done, int) { progress(b * k + done, total); };
     Result part = run_batch(r, clips, injections, memory.batches[b], step);
     for (std::size_t i = 0; i < memory.batches[b].size(); ++i)
       result.utterances[memory.batches[b][i]] = std::move(part.utterances[i]);

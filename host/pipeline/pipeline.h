@@ -32,13 +32,13 @@ struct GestureTag {
 };
 
 struct Utterance {
-  int frames = 0;                         // L
-  std::vector<float> audio;               // at the model's rate; past its end: silence
-  std::vector<std::int32_t> tokens;       // [L] frame tokens (PAD past the end)
-  std::vector<float> global_embedding;    // [d_global], or empty for zeros
-  std::uint32_t id = 0;                   // the noise key's utterance word
+  int frames = 0;                       // L
+  std::vector<float> audio;             // at the model's rate; past its end: silence
+  std::vector<std::int32_t> tokens;     // [L] frame tokens (PAD past the end)
+  std::vector<float> global_embedding;  // [d_global], or empty for zeros
+  std::uint32_t id = 0;                 // the noise key's utterance word
   std::vector<GestureTag> tags;
-  std::string name;                       // for messages (e.g. its audio file); optional
+  std::string name;  // for messages (e.g. its audio file); optional
 };
 
 struct Request {
@@ -49,14 +49,14 @@ struct Request {
   std::uint64_t seed = 0;
   JmiMode mode = JmiMode::jmi;
   float lambda = jmi::kDefaultLambda;  // λ_inj
-  int blend = jmi::kDefaultBlend;       // B_blend
+  int blend = jmi::kDefaultBlend;      // B_blend
 };
 
 struct Timings {
-  double prepare_seconds = 0;   // host windows, uploads, JMI plan
-  double condition_seconds = 0; // audio encoder, embeddings, FiLM, timestep embeddings
-  double sample_seconds = 0;    // every DDIM iteration
-  double readback_seconds = 0;  // the one copy back, unfold, denormalise
+  double prepare_seconds = 0;    // host windows, uploads, JMI plan
+  double condition_seconds = 0;  // audio encoder, embeddings, FiLM, timestep embeddings
+  double sample_seconds = 0;     // every DDIM iteration
+  double readback_seconds = 0;   // the one copy back, unfold, denormalise
   double total() const {
     return prepare_seconds + condition_seconds + sample_seconds + readback_seconds;
   }
@@ -76,7 +76,8 @@ struct Result {
   std::vector<float> windows;  // [B, W, C] the final sample of every window, normalised
   int windows_count = 0;       // B, every window of the request
   int device_batches = 1;      // batches of whole utterances the windows ran in (memory)
-  std::uint64_t device_peak_bytes = 0;  // planned device memory of the largest batch, weights included
+  std::uint64_t device_peak_bytes =
+      0;  // planned device memory of the largest batch, weights included
   int steps = 0;
   Timings timings;
 };
@@ -90,8 +91,7 @@ class Pipeline {
   // `progress(done, total)` counts the iterations of every device batch together. The device
   // memory plan (device_memory.h) is made before any device work: cl::DeviceMemoryError when the
   // weights or one utterance alone cannot fit.
-  Result run(const Request& request,
-             const std::function<void(int, int)>& progress = {}) const;
+  Result run(const Request& request, const std::function<void(int, int)>& progress = {}) const;
 
   const model::Denoiser& denoiser() const { return denoiser_; }
   const model_io::Config& config() const { return denoiser_.config(); }

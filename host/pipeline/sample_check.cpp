@@ -15,12 +15,13 @@ void require_finite_sample(const std::vector<float>& windows, int W, int C,
     if (!std::isfinite(windows[i]) && bad++ == 0) first = i;
   if (bad == 0) return;
   const std::size_t per_window = std::size_t(W) * C;
-  throw cl::NonFiniteSampleError(
-      "the device '" + device + "' produced non-finite motion (" + std::to_string(bad) + " of " +
-      std::to_string(windows.size()) + " values, first in window " +
-      std::to_string(first / per_window) + ", frame " + std::to_string(first % per_window / C) +
-      ", channel " + std::to_string(first % C) + "); nothing was written. Try another device "
-      "(sigcl devices)");
+  throw cl::NonFiniteSampleError("the device '" + device + "' produced non-finite motion (" +
+                                 std::to_string(bad) + " of " + std::to_string(windows.size()) +
+                                 " values, first in window " + std::to_string(first / per_window) +
+                                 ", frame " + std::to_string(first % per_window / C) +
+                                 ", channel " + std::to_string(first % C) +
+                                 "); nothing was written. Try another device "
+                                 "(sigcl devices)");
 }
 
 void poison_sample_for_tests(std::vector<float>& windows) {

@@ -153,9 +153,10 @@ std::string mp4_bytes(const Scene& s, const std::string& wav) {
   const std::string size = std::to_string(kVideoWidth) + "x" + std::to_string(kVideoHeight);
   char rate[32];
   std::snprintf(rate, sizeof rate, "%g", s.fps);
-  std::vector<std::string> args = {ffmpeg_program(), "-nostdin", "-hide_banner", "-loglevel",
-                                   "error", "-f", "rawvideo", "-pix_fmt", "bgra", "-s", size,
-                                   "-r", rate, "-i", "pipe:0"};
+  std::vector<std::string> args = {
+      ffmpeg_program(), "-nostdin", "-hide_banner", "-loglevel", "error", "-f", "rawvideo",
+      "-pix_fmt",       "bgra",     "-s",           size,        "-r",    rate, "-i",
+      "pipe:0"};
   if (!wav.empty()) {
     const std::string audio = tmp.file("speech.wav");
     io::write_file_atomic(audio, wav);

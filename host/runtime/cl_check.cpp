@@ -7,8 +7,7 @@ namespace sigcl::cl {
 const char* error_name(cl_int code) {
   switch (code) {
 #define SIGCL_NAME(c) \
-  case c:             \
-    return #c;
+  case c: return #c;
     SIGCL_NAME(CL_SUCCESS)
     SIGCL_NAME(CL_DEVICE_NOT_FOUND)
     SIGCL_NAME(CL_DEVICE_NOT_AVAILABLE)
@@ -69,10 +68,8 @@ const char* error_name(cl_int code) {
     SIGCL_NAME(CL_INVALID_LINKER_OPTIONS)
     SIGCL_NAME(CL_INVALID_DEVICE_PARTITION_COUNT)
 #undef SIGCL_NAME
-    case -1001:
-      return "CL_PLATFORM_NOT_FOUND_KHR";
-    default:
-      return "CL_UNKNOWN_ERROR";
+    case -1001: return "CL_PLATFORM_NOT_FOUND_KHR";
+    default: return "CL_UNKNOWN_ERROR";
   }
 }
 

@@ -48,10 +48,10 @@ inline void check(cl_int code, const char* call, const char* file, int line) {
 
 #define SIGCL_CL(call) ::sigcl::cl::check((call), #call, __FILE__, __LINE__)
 // For creators that report through an errcode_ret pointer: SIGCL_CL_RET(clCreateX(..., &err)).
-#define SIGCL_CL_RET(expr)                                               \
-  [&]() {                                                                \
-    cl_int sigcl_err_ = CL_SUCCESS;                                      \
+#define SIGCL_CL_RET(expr)                                              \
+  [&]() {                                                               \
+    cl_int sigcl_err_ = CL_SUCCESS;                                     \
     auto sigcl_obj_ = [&](cl_int* err) { return (expr); }(&sigcl_err_); \
-    ::sigcl::cl::check(sigcl_err_, #expr, __FILE__, __LINE__);           \
-    return sigcl_obj_;                                                   \
+    ::sigcl::cl::check(sigcl_err_, #expr, __FILE__, __LINE__);          \
+    return sigcl_obj_;                                                  \
   }()

@@ -13,7 +13,8 @@ void Kernel::set_raw(cl_uint i, std::size_t size, const void* value) {
                    "argument " + std::to_string(i) + " of kernel " + name_);
 }
 
-Context::Context(const DeviceInfo& device, bool profiling) : device_(device), profiling_(profiling) {
+Context::Context(const DeviceInfo& device, bool profiling)
+    : device_(device), profiling_(profiling) {
   const cl_context_properties props[] = {
       CL_CONTEXT_PLATFORM, reinterpret_cast<cl_context_properties>(device.platform), 0};
   context_ = SIGCL_CL_RET(clCreateContext(props, 1, &device_.id, nullptr, nullptr, err));
@@ -40,14 +41,14 @@ Buffer Context::alloc(std::size_t bytes, cl_mem_flags flags) {
 
 void Context::write(const Buffer& dst, const void* src, std::size_t bytes, std::size_t offset) {
   if (bytes == 0) return;
-  SIGCL_CL(clEnqueueWriteBuffer(queue_, dst.get(), CL_TRUE, offset, bytes, src, 0, nullptr,
-                                nullptr));
+  SIGCL_CL(
+      clEnqueueWriteBuffer(queue_, dst.get(), CL_TRUE, offset, bytes, src, 0, nullptr, nullptr));
 }
 
 void Context::read(const Buffer& src, void* dst, std::size_t bytes, std::size_t offset) {
   if (bytes == 0) return;
-  SIGCL_CL(clEnqueueReadBuffer(queue_, src.get(), CL_TRUE, offset, bytes, dst, 0, nullptr,
-                               nullptr));
+  SIGCL_CL(
+      clEnqueueReadBuffer(queue_, src.get(), CL_TRUE, offset, bytes, dst, 0, nullptr, nullptr));
 }
 
 void Context::fill_zero(const Buffer& dst) {
@@ -70,8 +71,8 @@ cl_program Context::program(const std::vector<std::string>& sources, const std::
     ptrs.push_back(t.c_str());
     sizes.push_back(t.size());
   }
-  cl_program p = SIGCL_CL_RET(clCreateProgramWithSource(
-      context_, static_cast<cl_uint>(ptrs.size()), ptrs.data(), sizes.data(), err));
+  cl_program p = SIGCL_CL_RET(clCreateProgramWithSource(context_, static_cast<cl_uint>(ptrs.size()),
+                                                        ptrs.data(), sizes.data(), err));
   // Oclgrind 21.10 mis-executes optimised IR (`zext <N x i1>` gives 255 for true: NaN noise) and
   // its uninitialized-value check aborts on `freeze`; unoptimised builds run right there. Forced
   // inlining at -O0 leaves `llvm.experimental.noalias.scope.decl`, unknown to it, so the
@@ -101,9 +102,9 @@ cl_program Context::program(const std::vector<std::string>& sources, const std::
       at = end + 1;
     }
     const std::string what = std::string("clBuildProgram failed with ") + error_name(st) + " (" +
-                             std::to_string(st) + ") at " + __FILE__ + ":" + std::to_string(__LINE__) +
-                             "\nbuilding " + names + " with options '" + opts + "' on " + device_.name +
-                             ":\n" + log;
+                             std::to_string(st) + ") at " + __FILE__ + ":" +
+                             std::to_string(__LINE__) + "\nbuilding " + names + " with options '" +
+                             opts + "' on " + device_.name + ":\n" + log;
     throw KernelBuildError(st, what,
                            "the OpenCL compiler of " + device_.name + " refused " + names + " (" +
                                error_name(st) + ")" + (first.empty() ? "" : ": " + first),
@@ -129,7 +130,7 @@ Kernel Context::kernel(const std::string& source, const std::string& kernel_name
 }
 
 Kernel& Context::cached_kernel(const std::string& source, const std::string& kernel_name,
-                              const std::string& options) {
+                               const std::string& options) {
   const std::string key = source + "|" + kernel_name + "|" + options;
   auto it = kernels_.find(key);
   if (it == kernels_.end()) it = kernels_.emplace(key, kernel(source, kernel_name, options)).first;

@@ -55,8 +55,8 @@ bool parse_index(const std::string& s, int* out) {
 std::string listing(const std::vector<DeviceInfo>& devices) {
   std::ostringstream o;
   for (const auto& d : devices)
-    o << (o.tellp() > 0 ? "; " : "") << d.index << ": " << d.name << " [" << d.type_name()
-      << ", " << d.platform_name << "]";
+    o << (o.tellp() > 0 ? "; " : "") << d.index << ": " << d.name << " [" << d.type_name() << ", "
+      << d.platform_name << "]";
   return o.str();
 }
 

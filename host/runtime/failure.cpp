@@ -34,7 +34,8 @@ std::string save_build_log(const std::string& log, const std::string& log_dir) {
     dir = tmp && *tmp ? tmp : "/tmp";
   }
   const std::string path =
-      (std::filesystem::path(dir) / ("sigcl-build-" + std::to_string(::getpid()) + ".log")).string();
+      (std::filesystem::path(dir) / ("sigcl-build-" + std::to_string(::getpid()) + ".log"))
+          .string();
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
   f << log;
   f.close();
@@ -54,7 +55,8 @@ Failure describe_failure(const std::exception& e, const std::string& log_dir) {
     return {kExitKernelBuild,
             flatten(build->summary) + (path.empty() ? "" : "; full build log: " + path)};
   }
-  if (const auto* cl_error = dynamic_cast<const ClError*>(&e); cl_error && cl_error->out_of_memory())
+  if (const auto* cl_error = dynamic_cast<const ClError*>(&e);
+      cl_error && cl_error->out_of_memory())
     return {kExitOutOfMemory, "the device refused memory: " + flatten(e.what())};
   return {kExitRuntime, flatten(e.what())};
 }

@@ -8,9 +8,10 @@
 
 namespace sigcl::cl {
 
-constexpr int kExitRuntime = 1;      // an OpenCL call, I/O, anything else the machine refused
-constexpr int kExitInput = 2;        // bad input: a flag, a file, a device name
-constexpr int kExitOutOfMemory = 3;  // the device (or host) refused memory, or the request cannot fit it
+constexpr int kExitRuntime = 1;  // an OpenCL call, I/O, anything else the machine refused
+constexpr int kExitInput = 2;    // bad input: a flag, a file, a device name
+constexpr int kExitOutOfMemory =
+    3;  // the device (or host) refused memory, or the request cannot fit it
 constexpr int kExitKernelBuild = 4;  // the device's OpenCL compiler refused a kernel
 constexpr int kExitNonFinite = 5;    // the device produced non-finite motion: nothing written
 

@@ -6,8 +6,8 @@ namespace sigcl::cl {
 
 double event_seconds(cl_event event) {
   cl_ulong start = 0, end = 0;
-  SIGCL_CL(clGetEventProfilingInfo(event, CL_PROFILING_COMMAND_START, sizeof start, &start,
-                                   nullptr));
+  SIGCL_CL(
+      clGetEventProfilingInfo(event, CL_PROFILING_COMMAND_START, sizeof start, &start, nullptr));
   SIGCL_CL(clGetEventProfilingInfo(event, CL_PROFILING_COMMAND_END, sizeof end, &end, nullptr));
   return end > start ? static_cast<double>(end - start) * 1e-9 : 0.0;
 }

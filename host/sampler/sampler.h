@@ -28,9 +28,9 @@ struct SamplingState {
   std::vector<Iteration> iterations;
   model::TimestepEmbeddings timesteps;  // row n = the embedding of iterations[n]
   std::uint64_t seed = 0;
-  cl::Buffer window_index, utterance_id;  // int32 [B]: the noise key of each batch entry
-  cl::Buffer handshake_pairs;             // int32 [P, 2]
-  int handshake_count = 0;                // P
+  cl::Buffer window_index, utterance_id;    // int32 [B]: the noise key of each batch entry
+  cl::Buffer handshake_pairs;               // int32 [P, 2]
+  int handshake_count = 0;                  // P
   const ops::JmiDevicePlan* jmi = nullptr;  // nullptr: no tags
   JmiMode mode = JmiMode::jmi;
 };

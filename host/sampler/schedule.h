@@ -19,10 +19,10 @@ std::vector<int> respaced_timesteps(int T, int K);
 // One DDIM iteration: the timestep the network receives, the schedule values and the
 // coefficients the device update takes as scalars (host/ops/ddim.h).
 struct Iteration {
-  int index = 0;          // i, counting down from K−1 to 0
-  int timestep = 0;       // τ_i
+  int index = 0;     // i, counting down from K−1 to 0
+  int timestep = 0;  // τ_i
   double alpha_bar_t = 0;
-  double alpha_bar_prev = 1;  // 1 at i = 0
+  double alpha_bar_prev = 1;           // 1 at i = 0
   ops::DdimCoefficients coefficients;  // sigma = 0 at i = 0 and when eta = 0
   std::uint32_t noise_stream = 0;      // Philox stream of z: K − i
 };

@@ -23,8 +23,7 @@ WindowPlan plan_windows(const std::vector<int>& lengths, const std::vector<std::
   p.overlap = H;
   p.lengths = lengths;
   for (std::size_t u = 0; u < lengths.size(); ++u) {
-    if (lengths[u] < 1)
-      throw InputError("utterance " + std::to_string(u) + " has no frames");
+    if (lengths[u] < 1) throw InputError("utterance " + std::to_string(u) + " has no frames");
     const int K = windows_for(lengths[u], W, H);
     p.first_slot.push_back(p.batch());
     p.window_count.push_back(K);

@@ -7,19 +7,19 @@
 namespace sigcl::sampler {
 
 struct WindowSlot {
-  int utterance = 0;          // position of the utterance in the request
+  int utterance = 0;               // position of the utterance in the request
   std::uint32_t utterance_id = 0;  // its noise key (docs/sampling.md), not its position
-  int k = 0;                  // window index within the utterance
-  int start = 0;              // global start frame T_w = k·(W − H)
+  int k = 0;                       // window index within the utterance
+  int start = 0;                   // global start frame T_w = k·(W − H)
 };
 
 struct WindowPlan {
-  int window = 0;   // W
-  int overlap = 0;  // H
-  std::vector<int> lengths;                  // L per utterance (frames)
-  std::vector<int> first_slot;               // batch index of each utterance's window 0
-  std::vector<int> window_count;             // K_w per utterance
-  std::vector<WindowSlot> slots;             // one per batch entry, utterance-major
+  int window = 0;                 // W
+  int overlap = 0;                // H
+  std::vector<int> lengths;       // L per utterance (frames)
+  std::vector<int> first_slot;    // batch index of each utterance's window 0
+  std::vector<int> window_count;  // K_w per utterance
+  std::vector<WindowSlot> slots;  // one per batch entry, utterance-major
   int batch() const { return static_cast<int>(slots.size()); }
   // The (prev, next) batch indices of consecutive windows, flattened [P, 2], as the device
   // handshake reads them (ops::handshake_pairs).

@@ -36,7 +36,7 @@ class SIGCL_API Error : public std::runtime_error {
 };
 
 struct DeviceEntry {
-  int index = 0;  // what `--device N` / Pipeline(model, "N") takes
+  int index = 0;                     // what `--device N` / Pipeline(model, "N") takes
   std::string name, platform, type;  // type: "CPU", "GPU", ...
   std::uint64_t global_memory_bytes = 0;
 };
@@ -51,15 +51,15 @@ struct WordTiming {
 // below only name it in messages). Word lists and tags in memory go through the same parsers
 // and checks as the files.
 struct UtteranceInput {
-  std::string audio;                      // WAV/AIFF/FLAC/Ogg path, or a name for `samples`
+  std::string audio;                          // WAV/AIFF/FLAC/Ogg path, or a name for `samples`
   std::optional<std::vector<float>> samples;  // interleaved [frames, channels], full scale ±1
-  int sample_rate = 0, channels = 1;      // of `samples`
-  std::string words;                      // TextGrid / Whisper JSON path, or a name for:
+  int sample_rate = 0, channels = 1;          // of `samples`
+  std::string words;                          // TextGrid / Whisper JSON path, or a name for:
   std::optional<std::vector<WordTiming>> word_list;
-  std::string tags;                       // tags JSON path, or a name for:
-  std::optional<std::string> tags_json;   // [{"gesture": ..., "word": i | "time": s}]
-  std::string tagged_transcript;          // inline-tagged transcript path
-  std::string global_embedding;           // .npy path, or a name for:
+  std::string tags;                      // tags JSON path, or a name for:
+  std::optional<std::string> tags_json;  // [{"gesture": ..., "word": i | "time": s}]
+  std::string tagged_transcript;         // inline-tagged transcript path
+  std::string global_embedding;          // .npy path, or a name for:
   std::optional<std::vector<float>> global_embedding_values;  // [d_global]
   std::optional<std::uint32_t> utterance_id;  // noise key word (default: its position)
 };
