@@ -222,6 +222,22 @@ PreparedRequest prepare_request(const model_io::Model& model,
   return prepared;
 }
 
+nlohmann::json summary_identity(const UtteranceFiles& f, const RunInfo& info,
+                                std::uint32_t utterance_id) {
+  const auto& o = info.options;
+  return {{"model", info.model_path},
+          {"audio", f.audio},
+          {"words", f.words},
+          {"steps", o.steps},
+          {"eta", o.eta},
+          {"seed", o.seed},
+          {"utterance_id", utterance_id},
+          {"jmi_mode", sampler::jmi_mode_name(o.mode)},
+          {"lambda", std::round(double(o.lambda) * 1e6) / 1e6},
+          {"blend", o.blend},
+          {"outputs", {{"npz", f.out}, {"bvh", f.bvh}, {"gltf", f.gltf}}}};
+}
+
 std::string summary_json(const PreparedRequest& prepared, const Result& result, std::size_t u,
                          const RunInfo& info) {
   const auto& pu = prepared.utterances[u];
@@ -251,34 +267,23 @@ std::string summary_json(const PreparedRequest& prepared, const Result& result, 
     gestures.push_back(g);
   }
   const auto& t = result.timings;
-  const nlohmann::json summary = {
-      {"model", info.model_path},
-      {"untrained", info.untrained},
-      {"device", info.device},
-      {"audio", pu.files.audio},
-      {"words", pu.files.words},
-      {"audio_seconds", pu.audio_seconds},
-      {"frames", L},
-      {"fps", motion::kFps},
-      {"steps", info.options.steps},
-      {"eta", info.options.eta},
-      {"seed", info.options.seed},
-      {"utterance_id", prepared.request.utterances[u].id},
-      {"jmi_mode", sampler::jmi_mode_name(info.options.mode)},
-      {"lambda", std::round(double(info.options.lambda) * 1e6) / 1e6},
-      {"blend", info.options.blend},
-      {"windows", result.plan.window_count[u]},
-      {"batch_windows", result.windows_count},
-      {"device_batches", result.device_batches},
-      {"device_memory_bytes", result.device_peak_bytes},
-      {"timings_seconds",
-       {{"prepare", t.prepare_seconds},
-        {"condition", t.condition_seconds},
-        {"sample", t.sample_seconds},
-        {"readback", t.readback_seconds},
-        {"total", t.total()}}},
-      {"outputs", {{"npz", pu.files.out}, {"bvh", pu.files.bvh}, {"gltf", pu.files.gltf}}},
-      {"gestures", gestures}};
+  nlohmann::json summary = summary_identity(pu.files, info, prepared.request.utterances[u].id);
+  summary.update({{"untrained", info.untrained},
+                  {"device", info.device},
+                  {"audio_seconds", pu.audio_seconds},
+                  {"frames", L},
+                  {"fps", motion::kFps},
+                  {"windows", result.plan.window_count[u]},
+                  {"batch_windows", result.windows_count},
+                  {"device_batches", result.device_batches},
+                  {"device_memory_bytes", result.device_peak_bytes},
+                  {"timings_seconds",
+                   {{"prepare", t.prepare_seconds},
+                    {"condition", t.condition_seconds},
+                    {"sample", t.sample_seconds},
+                    {"readback", t.readback_seconds},
+                    {"total", t.total()}}},
+                  {"gestures", gestures}});
   // Paths and words come from the user as bytes: invalid UTF-8 is replaced, not fatal.
   return summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }

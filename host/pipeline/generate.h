@@ -2,6 +2,7 @@
 // What `sigcl generate` does between files and the pipeline: reading a user's speech, word
 // timings, tags, gesture bank and embedding into a Request (every input checked before any
 // device work), and writing the motions (BEAT2 .npz, BVH, JSON summary) atomically.
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,11 @@ struct RunInfo {
   bool untrained = true;
   GenerateOptions options;
 };
+
+// The summary fields that say what made an utterance's outputs: model, inputs, settings, noise
+// key and output paths. summary_json writes them; --resume compares them (shard.h).
+nlohmann::json summary_identity(const UtteranceFiles& files, const RunInfo& info,
+                                std::uint32_t utterance_id);
 
 // Utterance `u`'s JSON summary (what OUT.json holds).
 std::string summary_json(const PreparedRequest& prepared, const Result& result, std::size_t u,

@@ -1,6 +1,5 @@
 #include "host/pipeline/shard.h"
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -68,20 +67,13 @@ bool outputs_complete(const UtteranceFiles& f, const RunInfo& info, std::uint32_
   std::ifstream in(json_path);
   const nlohmann::json s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (!s.is_object()) return false;
-  const auto& o = info.options;
-  const auto same = [&](const char* key, const nlohmann::json& want) {
-    return s.contains(key) && s[key] == want;
-  };
-  const bool settings =
-      same("model", info.model_path) && same("audio", f.audio) && same("words", f.words) &&
-      same("steps", o.steps) && same("eta", o.eta) && same("seed", o.seed) &&
-      same("utterance_id", utterance_id) && same("jmi_mode", sampler::jmi_mode_name(o.mode)) &&
-      same("lambda", std::round(double(o.lambda) * 1e6) / 1e6) && same("blend", o.blend);
-  if (!settings || !s.contains("outputs") || !s["outputs"].is_object()) return false;
-  const nlohmann::json want_outputs = {{"npz", f.out}, {"bvh", f.bvh}, {"gltf", f.gltf}};
-  if (s["outputs"] != want_outputs) return false;
-  for (const std::string& p : {f.out, f.bvh, f.gltf})
+  const nlohmann::json want = summary_identity(f, info, utterance_id);
+  for (const auto& [key, value] : want.items())
+    if (!s.contains(key) || s[key] != value) return false;
+  for (const auto& path : want["outputs"]) {
+    const std::string p = path.get<std::string>();
     if (!p.empty() && !std::filesystem::is_regular_file(p, ec)) return false;
+  }
   return true;
 }
 
