@@ -36,8 +36,19 @@ grind() {
   shift 3
   local log="$work/$name.oclgrind.log" rc=0
   # shellcheck disable=SC2086  # the checks are separate flags
-  SIGCL_DEVICE=oclgrind oclgrind $checks --log "$log" "$sigcl" "$@" \
+  # Line-buffered, so the harness's last line is on file even when the process aborts after it.
+  SIGCL_DEVICE=oclgrind stdbuf -oL -eL oclgrind $checks --log "$log" "$sigcl" "$@" \
     >"$work/$name.out" 2>&1 || rc=$?
+  # Oclgrind 21.10 can abort in its teardown at exit (glibc "corrupted double-linked list",
+  # SIGABRT) after every case has run and passed with no diagnostic (seen on ops-gemm). Only that
+  # exact shape is let through, and said: the cases, the log and every other exit still count.
+  if [ "$rc" -eq 134 ] && [ ! -s "$log" ] &&
+    grep -qE '^[0-9]+ cases, 0 failed$' "$work/$name.out" &&
+    tail -n 1 "$work/$name.out" | grep -q 'corrupted double-linked list'; then
+    echo "oclgrind stage: $name: Oclgrind aborted at exit after its cases passed (docs/oclgrind.md)"
+    sed -i '$d' "$work/$name.out"
+    rc=0
+  fi
   if [ "$rc" -ne 0 ] || [ -s "$log" ]; then
     echo "oclgrind stage: $name FAILED (exit $rc) in $((SECONDS - t0)) s"
     tail -n 20 "$work/$name.out" | sed 's/^/    /'
