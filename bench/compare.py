@@ -3,7 +3,7 @@
   bench/compare --model F.onnx [--windows B] [--steps 1000,100,20] [--fit-steps 2,10]
                 [--repeats R] [--budget S] [--max-direct-seconds S]
                 [--peers sigcl,onnxruntime,pytorch] [--sigcl build/sigcl] [--device D]
-                [--threads N] [--json out.json]
+                [--baseline OTHER/sigcl] [--threads N] [--json out.json]
 
 Every peer generates the same utterance shape (B Double-Take windows, no tags) with the same
 DDIM steps, and the peers' runs are interleaved (one run of each in turn, the order rotating),
@@ -12,6 +12,11 @@ which gives t(K) = fixed + K · per_step by least squares; a requested K is then
 directly for the peers whose fit predicts at most --max-direct-seconds per run, the others get
 their FPS at K from the fit (marked * in the table). Where a peer has both, the table shows its
 fit against the direct measurement.
+
+--baseline adds a second sigcl binary (a build of an earlier commit) as the peer
+"sigcl-baseline", interleaved like the others, so a before/after ratio is taken in one run. The
+1-minute load average (/proc/loadavg) is recorded before and after every block of runs and
+printed with the table: a figure taken on a busy machine says so.
 """
 import argparse
 import json
@@ -22,6 +27,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PYTHON_PEERS = ("onnxruntime", "pytorch")
+BASELINE = "sigcl-baseline"
 SETTLE_SECONDS = 0.05  # between runs: the last peer's pool threads stop spinning
 
 
@@ -33,6 +39,15 @@ def int_list(text):
     if not values or min(values) < 1:
         raise argparse.ArgumentTypeError(f"expected comma-separated positive integers, got {text!r}")
     return values
+
+
+def load_average():
+    """The 1-minute load average, or None where /proc/loadavg is missing."""
+    try:
+        with open("/proc/loadavg") as f:
+            return float(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
 
 
 def median(values):
@@ -78,13 +93,14 @@ class Peer:
 
 
 def start_peer(args, name):
-    if name == "sigcl":
+    if name in ("sigcl", BASELINE):
         # `sigcl bench --serve`: the pipeline's wall time from the conditioning to the copy-back.
-        cmd = [args.sigcl, "bench", "--serve", "--model", args.model, "--windows", str(args.windows)]
+        binary = args.sigcl if name == "sigcl" else args.baseline
+        cmd = [binary, "bench", "--serve", "--model", args.model, "--windows", str(args.windows)]
         if args.device:
             cmd += ["--device", args.device]
         peer = Peer(name, cmd)
-        peer.settings = {"device": peer.hello["device"], "peak": peer.hello["peak"]}
+        peer.settings = {"device": peer.hello["device"], "peak": peer.hello["peak"], "binary": binary}
         return peer
     cmd = [sys.executable, os.path.join(ROOT, "bench", "peers.py"), "--peer", name, "--model", args.model,
            "--windows", str(args.windows), "--threads", str(args.threads)]
@@ -93,10 +109,11 @@ def start_peer(args, name):
     return peer
 
 
-def interleaved(peers, names, steps, repeats, budget, log):
+def interleaved(peers, names, steps, repeats, budget, log, load_log):
     """seconds[name] of `repeats` runs at `steps` (fewer when a round would not fit in
     `budget`), one run of each peer per round, the order rotating from round to round."""
     seconds = {n: [] for n in names}
+    load_before = load_average()
     want, rnd = repeats, 0
     while rnd < want:
         order = names[rnd % len(names):] + names[:rnd % len(names)]
@@ -106,15 +123,17 @@ def interleaved(peers, names, steps, repeats, budget, log):
         if rnd == 0:
             slowest = max(s[0] for s in seconds.values())
             want = max(1, min(repeats, int(budget / slowest))) if slowest > 0 else repeats
-        log(f"K={steps} round {rnd + 1}/{want}: " + ", ".join(f"{n} {seconds[n][-1]:.2f} s" for n in names))
+        log(f"K={steps} round {rnd + 1}/{want}: " + ", ".join(f"{n} {seconds[n][-1]:.2f} s" for n in names) +
+            f" (load {load_average()})")
         rnd += 1
+    load_log.append({"steps": steps, "before": load_before, "after": load_average()})
     return seconds
 
 
-def measure(args, peers, names, log):
+def measure(args, peers, names, log, load_log):
     fit_runs = {n: [] for n in names}
     for k in args.fit_steps:
-        for n, s in interleaved(peers, names, k, args.repeats, args.budget, log).items():
+        for n, s in interleaved(peers, names, k, args.repeats, args.budget, log, load_log).items():
             fit_runs[n].append({"steps": k, "seconds": s})
     out = {}
     for n in names:
@@ -123,7 +142,7 @@ def measure(args, peers, names, log):
                   "per_step_seconds": per_step, "fit_runs": fit_runs[n], "direct_runs": [], "results": []}
     for k in args.steps:
         direct = [n for n in names if out[n]["fixed_seconds"] + out[n]["per_step_seconds"] * k <= args.max_direct_seconds]
-        runs = interleaved(peers, direct, k, args.repeats, args.budget, log) if direct else {}
+        runs = interleaved(peers, direct, k, args.repeats, args.budget, log, load_log) if direct else {}
         for n in names:
             o = out[n]
             fitted = o["fixed_seconds"] + o["per_step_seconds"] * k
@@ -156,6 +175,9 @@ def print_table(report, out=sys.stdout):
         print(f"{name:18s} {p['fixed_seconds']:8.3f} {p['per_step_seconds']:8.4f}{cells}", file=out)
     for peer, ratios in report["ratios"].items():
         print(f"{'sigcl/' + peer:18s} {'':8s} {'':8s}" + "".join(cell(r, "x") for r in ratios), file=out)
+    loads = report["load"]
+    print("load average (1 min), before/after each block: " +
+          ", ".join(f"K={b['steps']} {b['before']}/{b['after']}" for b in loads["blocks"]), file=out)
     for name, p in peers.items():
         checks = [(r["steps"], r["fps"], r["fit_fps"]) for r in p["results"]
                   if r["source"] == "direct" and r["fit_fps"] is not None]
@@ -178,6 +200,7 @@ def main(argv=None):
     ap.add_argument("--peers", default="sigcl,onnxruntime,pytorch")
     ap.add_argument("--sigcl", default=os.path.join(ROOT, "build", "sigcl"))
     ap.add_argument("--device", help="sigcl's OpenCL device")
+    ap.add_argument("--baseline", help=f"a second sigcl binary, run as the peer {BASELINE}")
     ap.add_argument("--threads", type=int, default=os.cpu_count(), help="Python peers' threads (default: cores)")
     ap.add_argument("--json", help="write the results here")
     args = ap.parse_args(argv)
@@ -185,6 +208,10 @@ def main(argv=None):
     for p in names:
         if p not in ("sigcl",) + PYTHON_PEERS:
             ap.error(f"--peers: unknown peer {p!r} (sigcl, onnxruntime, pytorch)")
+    if args.baseline:
+        if not os.access(args.baseline, os.X_OK):
+            ap.error(f"--baseline {args.baseline} is not an executable")
+        names.append(BASELINE)
     if len(set(args.fit_steps)) < 2:
         ap.error("--fit-steps needs two different step counts")
     if args.windows < 1 or args.repeats < 1:
@@ -196,6 +223,8 @@ def main(argv=None):
         print(f"compare: {line}", file=sys.stderr, flush=True)
 
     peers = {}
+    load_log = []
+    load_start = load_average()
     try:
         for n in names:
             log(f"starting {n}")
@@ -203,7 +232,7 @@ def main(argv=None):
         frames = {p.frames for p in peers.values()}
         if len(frames) != 1:
             raise SystemExit(f"compare: peers generate different frame counts {frames}")
-        results = measure(args, peers, names, log)
+        results = measure(args, peers, names, log, load_log)
         sig = peers.get("sigcl")
     finally:
         for p in peers.values():
@@ -220,6 +249,7 @@ def main(argv=None):
                        for s, o in zip(results["sigcl"]["results"], results[p]["results"])]
                    for p in names if p != "sigcl" and sig},
         "paper_rtx3090_fps": {"1000": 55, "100": 547, "20": 2802},
+        "load": {"start": load_start, "end": load_average(), "blocks": load_log},
     }
     print_table(report)
     if args.json:

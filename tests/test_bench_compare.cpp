@@ -52,3 +52,42 @@ TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one ru
                           j["peers"][peer]["results"][0]["fps"].get<double>()));
   }
 }
+
+TEST_CASE("bench/compare --baseline: a second sigcl binary interleaved, and the load recorded") {
+  const std::string root = SIGCL_SOURCE_DIR;
+  INFO("bench/compare needs " + root + "/.venv with onnxruntime: run tools/venv.sh first");
+  REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
+  const std::string json = test::temp_dir() + "/compare_baseline.json";
+  const auto r = test::run_command(root + "/bench/compare --model " + root +
+                                   "/tests/data/tiny.onnx --windows 1 --steps 3 --fit-steps 1,3"
+                                   " --repeats 1 --peers sigcl --sigcl " +
+                                   SIGCL_CLI + " --baseline " + SIGCL_CLI + " --json " + json);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("sigcl/sigcl-baseline") != std::string::npos);
+  CHECK(r.output.find("load average") != std::string::npos);
+  std::ifstream f(json);
+  const auto j = nlohmann::json::parse(f);
+  const auto& base = j.at("peers").at("sigcl-baseline");
+  CHECK(base.at("settings").at("binary") == SIGCL_CLI);
+  CHECK(base.at("results").at(0).at("fps").get<double>() > 0);
+  CHECK(j.at("ratios").at("sigcl-baseline").at(0).get<double>() ==
+        Approx(j["peers"]["sigcl"]["results"][0]["fps"].get<double>() /
+               base["results"][0]["fps"].get<double>()));
+  // Two fit blocks and one direct block, each with the load before and after (Linux has it).
+  const auto& blocks = j.at("load").at("blocks");
+  REQUIRE(blocks.size() == 3);
+  for (const auto& b : blocks) {
+    CHECK(b.at("before").is_number());
+    CHECK(b.at("after").is_number());
+  }
+}
+
+TEST_CASE("bench/compare --baseline names the file when it is not an executable") {
+  const std::string root = SIGCL_SOURCE_DIR;
+  REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
+  const auto r = test::run_command(root + "/bench/compare --model " + root +
+                                   "/tests/data/tiny.onnx --peers sigcl --baseline /nonexistent/sigcl");
+  CHECK(r.exit_code == 2);
+  CHECK(r.output.find("--baseline /nonexistent/sigcl") != std::string::npos);
+}

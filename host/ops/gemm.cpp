@@ -10,7 +10,7 @@
 namespace sigcl::ops {
 namespace {
 
-constexpr int kPanel = 32;  // output columns per packed panel: gemm_cpu.cl's GEMM_NV = 2
+constexpr int kPanel = 64;  // output columns per packed panel: gemm_cpu.cl's GEMM_NV = 4
 
 bool uses(const PackedLinear& layer, GemmVariant v) {
   for (GemmVariant c : layer.variant)
@@ -74,7 +74,7 @@ PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, in
   layer.N = N;
   layer.K = K;
   layer.panel_width = kPanel;
-  const int padded = (N + kPanel - 1) / kPanel * kPanel;
+  const int padded = (N + layer.panel_width - 1) / layer.panel_width * layer.panel_width;
   std::vector<float> bias(padded, 0.0f);
   if (b) std::copy(b, b + N, bias.begin());
   layer.bias = ctx.upload(bias);

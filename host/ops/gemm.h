@@ -11,7 +11,7 @@
 // prepare_linear picks, per M bucket (gemm_bucket), the fastest of three candidates for this
 // device and (N, K) — from the tuning cache (tuning_cache.h), else by measuring them once — and
 // keeps only the weight layouts the winners read. Candidates:
-//   cpu      register-blocked kernel for CPUs (kernels/gemm_cpu.cl), W packed in 32-column panels
+//   cpu      register-blocked kernel for CPUs (kernels/gemm_cpu.cl), W packed in 64-column panels
 //   tiled    tiled kernel for GPUs (kernels/gemm_tiled.cl), W as given; its geometry
 //            (gemm_tiled_config.h) is tuned too, over a handful of configurations
 //   clblast  clblast::Gemm (row-major, B transposed) + a bias/activation/residual kernel
@@ -61,10 +61,10 @@ struct PackedLinear {
   int N = 0, K = 0;
   std::array<GemmVariant, kGemmBuckets> variant{};    // the choice per M bucket
   std::array<GemmTiledConfig, kGemmBuckets> tiled{};  // the tiled geometry per M bucket
-  int panel_width = 32;                               // output columns per packed panel (cpu)
+  int panel_width = 64;                               // output columns per packed panel (cpu)
   cl::Buffer panels;  // [ceil(N/panel_width)][K][panel_width], zero past N (cpu)
   cl::Buffer plain;   // [N][K] as given (tiled, clblast)
-  cl::Buffer bias;    // [ceil(N/32)·32], zero past N (all); b = nullptr gives zeros
+  cl::Buffer bias;    // [ceil(N/panel_width)·panel_width], zero past N (all); nullptr b: zeros
   GemmVariant variant_for(int M) const { return variant[gemm_bucket(M)]; }
 };
 

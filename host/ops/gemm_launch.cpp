@@ -11,7 +11,7 @@
 namespace sigcl::ops::detail {
 namespace {
 
-constexpr int kCpuRows = 12;  // GEMM_MR: rows per register tile
+constexpr int kCpuRows = 6;  // GEMM_MR: rows per register tile
 
 // Leading dimensions resolved (0 = dense) and the residual's buffer or a null handle.
 struct Views {
@@ -36,37 +36,38 @@ Views resolve(const PackedLinear& layer, const LinearArgs& a) {
 
 // How gemm_cpu.cl splits Y over work-items.
 struct CpuBlocking {
-  int rows_per_item, panels_per_item, k_block;
+  int rows_per_item, panels_per_item;
 };
 
-// Macro tiles of 96 rows × 8 panels (256 columns): the item's W panels (8·K·128 bytes, 512 KB
-// at K = 512) stay in L2 while its 8 row blocks pass, and the transformer shapes at M = 1576
-// give 34–102 items, plenty for PoCL to balance over the cores. (Measured: macro tiles from
-// 24 × 256 to 792 × 32 and local sizes 1–6 all land within noise of this; tiles of one register
-// tile lose ~10%.) Small problems split further, down to one register tile per item, until there
-// are 8 items per compute unit. K is cut into near-equal blocks of at most 512 so a row block's
-// slice of X (12 rows · 2 KB) stays in L1; blocking K = 512 any finer only lost speed.
-CpuBlocking cpu_blocking(const cl::DeviceInfo& device, int M, int N, int K, int panel_width) {
+// Every row and two panels per work-item (gemm_cpu.cl): each panel is read from memory once per
+// launch and each row block's X slice serves two panels from L1. Measured on 2 cores at the
+// model's shapes: two panels ~3–5 % faster than one, three slower (too few items to balance);
+// splitting the rows into groups of 96 or 384 at M = 1576, up to 1.7× slower at N = 512. So a
+// layer with fewer than 4 panels per compute unit gets one panel per item, and rows are split
+// only when that still leaves fewer than 2 items per compute unit.
+CpuBlocking cpu_blocking(const cl::DeviceInfo& device, int M, int N, int panel_width) {
+  const int cus = int(std::max<std::uint32_t>(1, device.compute_units));
   const int row_blocks = (M + kCpuRows - 1) / kCpuRows;
   const int panels = (N + panel_width - 1) / panel_width;
-  int rb = std::min(8, row_blocks), pp = std::min(8, panels);
-  const long want = 8L * std::max<std::uint32_t>(1, device.compute_units);
-  auto items = [&] { return long((row_blocks + rb - 1) / rb) * ((panels + pp - 1) / pp); };
-  while (items() < want && (rb > 1 || pp > 1)) {
-    if (rb >= pp)
-      rb = (rb + 1) / 2;
-    else
-      pp = (pp + 1) / 2;
-  }
-  const int k_blocks = (K + 511) / 512;
-  return {rb * kCpuRows, pp, (K + k_blocks - 1) / k_blocks};
+  const int pp = panels >= 4 * cus ? 2 : 1;
+  const int items = (panels + pp - 1) / pp;
+  const int groups = std::min(row_blocks, (2 * cus + items - 1) / items);
+  return {(row_blocks + groups - 1) / groups * kCpuRows, pp};
+}
+
+// With a profiler attached, the label carries the shape, so the breakdown tells the layers apart.
+std::string profile_label(const cl::Context& ctx, const char* kernel, const PackedLinear& layer,
+                          const LinearArgs& a) {
+  if (!ctx.profiler()) return kernel;
+  return std::string(kernel) + " n=" + std::to_string(layer.N) + " k=" + std::to_string(layer.K) +
+         (a.act != Activation::none ? " act" : "") + (a.residual.buffer ? " +res" : "");
 }
 
 }  // namespace
 
 void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a) {
   const Views v = resolve(layer, a);
-  const CpuBlocking b = cpu_blocking(ctx.device(), a.M, layer.N, layer.K, layer.panel_width);
+  const CpuBlocking b = cpu_blocking(ctx.device(), a.M, layer.N, layer.panel_width);
   const int panels = (layer.N + layer.panel_width - 1) / layer.panel_width;
   const std::size_t gx = (panels + b.panels_per_item - 1) / b.panels_per_item;
   const std::size_t gy = (a.M + b.rows_per_item - 1) / b.rows_per_item;
@@ -74,8 +75,8 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
                                     "-DGEMM_MR=" + std::to_string(kCpuRows) +
                                         " -DGEMM_NV=" + std::to_string(layer.panel_width / 16));
   k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.panels, layer.bias, v.y, v.y_off, v.ldy,
-         v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item, b.k_block);
-  ctx.launch(k, cl::Range(gx, gy), cl::Range(1, 1), "gemm_cpu");
+         v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item);
+  ctx.launch(k, cl::Range(gx, gy), cl::Range(1, 1), profile_label(ctx, "gemm_cpu", layer, a));
 }
 
 void launch_gemm_tiled(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a) {

@@ -1,0 +1,141 @@
+"""Which ONNX Runtime session options make the `bench/compare` peer fastest on this machine, and
+what the reference sampler's Python loop around the model costs it.
+
+  .venv/bin/python bench/ort_options.py --model F.onnx [--windows 2] [--steps 10] [--rounds 3]
+
+Every option set gets its own session over the same file. Per round, every set is timed in turn
+(the order rotating), twice: `bare` is `steps` session.run calls on the feeds the sampler makes
+for its first step (the model alone), `loop` is the whole sampler call with `steps` steps, as
+bench/compare times it (bench/peers.py). The table has the medians over the rounds, per step.
+The defaults of bench/peers.py's session are the first set; a set that beats it by more than
+the spread says the peer should change.
+"""
+import argparse
+import os
+import statistics
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+
+import peers  # noqa: E402  (path set above)
+
+
+def option_sets(cores):
+    """(name, settings) from bench/peers.py's session, one setting changed at a time, and a
+    few combinations."""
+    base = {"threads": cores, "spinning": True, "level": "all", "mode": "sequential",
+            "arena": True, "inter": 1}
+    sets = [("peer default", base)]
+
+    def vary(name, **changes):
+        sets.append((name, dict(base, **changes)))
+
+    vary("1 thread", threads=1)
+    vary("no spinning", spinning=False)
+    vary("graph basic", level="basic")
+    vary("graph extended", level="extended")
+    vary("graph disabled", level="disabled")
+    vary("parallel mode", mode="parallel", inter=cores)
+    vary("no arena", arena=False)
+    vary("no spinning, no arena", spinning=False, arena=False)
+    return sets
+
+
+def make_session(path, s):
+    import onnxruntime as ort
+
+    opts = ort.SessionOptions()
+    opts.log_severity_level = 3
+    opts.intra_op_num_threads = s["threads"]
+    opts.inter_op_num_threads = s["inter"]
+    opts.graph_optimization_level = {
+        "disabled": ort.GraphOptimizationLevel.ORT_DISABLE_ALL,
+        "basic": ort.GraphOptimizationLevel.ORT_ENABLE_BASIC,
+        "extended": ort.GraphOptimizationLevel.ORT_ENABLE_EXTENDED,
+        "all": ort.GraphOptimizationLevel.ORT_ENABLE_ALL}[s["level"]]
+    opts.execution_mode = (ort.ExecutionMode.ORT_PARALLEL if s["mode"] == "parallel"
+                           else ort.ExecutionMode.ORT_SEQUENTIAL)
+    opts.enable_cpu_mem_arena = s["arena"]
+    opts.add_session_config_entry("session.intra_op.allow_spinning", "1" if s["spinning"] else "0")
+    opts.add_session_config_entry("session.inter_op.allow_spinning", "1" if s["spinning"] else "0")
+    return ort.InferenceSession(path, opts, providers=["CPUExecutionProvider"])
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--model", required=True)
+    ap.add_argument("--windows", type=int, default=2)
+    ap.add_argument("--steps", type=int, default=10)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--threads", type=int, default=os.cpu_count())
+    args = ap.parse_args(argv)
+    if args.steps < 1 or args.rounds < 1 or args.windows < 1:
+        ap.error("--steps, --rounds and --windows must be >= 1")
+    peers.set_thread_env(args.threads)
+    from reference_sampler import sample
+
+    denoiser = peers.OrtDenoiser(args.model, args.threads)
+    utterance = peers.synthetic_utterance(denoiser.cfg, args.windows, 0)
+
+    captured = {}
+    real_call = denoiser.__call__
+
+    def capture(x_t, timestep, audio, text_tokens, global_embedding):
+        if not captured:
+            captured.update(x_t=x_t.numpy(), timestep=timestep.numpy(), audio=audio.numpy(),
+                            text_tokens=text_tokens.numpy(),
+                            global_embedding=global_embedding.numpy())
+        return real_call(x_t, timestep, audio, text_tokens, global_embedding)
+
+    capture.cfg = denoiser.cfg
+    sample(capture, [utterance], [], 0, 1, mode="none")
+    sets = option_sets(args.threads)
+    sessions = []
+    for name, s in sets:
+        session = make_session(args.model, s)
+        denoiser.session = session
+        sample(denoiser, [utterance], [], 0, 2, mode="none")  # warm-up: first-call allocations
+        sessions.append(session)
+
+    bare = {name: [] for name, _ in sets}
+    loop = {name: [] for name, _ in sets}
+    for r in range(args.rounds):
+        order = list(range(len(sets)))
+        order = order[r % len(order):] + order[:r % len(order)]
+        for i in order:
+            name = sets[i][0]
+            session = sessions[i]
+            t0 = time.perf_counter()
+            for _ in range(args.steps):
+                session.run(["x0"], captured)
+            bare[name].append((time.perf_counter() - t0) / args.steps)
+            denoiser.session = session
+            t0 = time.perf_counter()
+            sample(denoiser, [utterance], [], 0, args.steps, mode="none")
+            loop[name].append((time.perf_counter() - t0) / args.steps)
+            time.sleep(0.05)
+        print(f"ort_options: round {r + 1}/{args.rounds}", file=sys.stderr)
+
+    with open("/proc/loadavg") as f:
+        load = f.read().split()[0]
+    print(f"{args.windows} windows, {args.steps} steps, {args.rounds} rounds, "
+          f"onnxruntime {peers_version()}, load after {load}")
+    print(f"{'options':28s} {'bare ms/step':>13s} {'loop ms/step':>13s} {'loop - bare':>12s}")
+    for name, _ in sets:
+        b = statistics.median(bare[name]) * 1e3
+        lp = statistics.median(loop[name]) * 1e3
+        print(f"{name:28s} {b:13.2f} {lp:13.2f} {lp - b:12.2f}")
+
+
+def peers_version():
+    import onnxruntime as ort
+
+    return ort.__version__
+
+
+if __name__ == "__main__":
+    main()
