@@ -86,8 +86,30 @@ TEST_CASE("bench/compare --baseline: a second sigcl binary interleaved, and the 
 TEST_CASE("bench/compare --baseline names the file when it is not an executable") {
   const std::string root = SIGCL_SOURCE_DIR;
   REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
-  const auto r = test::run_command(root + "/bench/compare --model " + root +
-                                   "/tests/data/tiny.onnx --peers sigcl --baseline /nonexistent/sigcl");
+  const auto r =
+      test::run_command(root + "/bench/compare --model " + root +
+                        "/tests/data/tiny.onnx --peers sigcl --baseline /nonexistent/sigcl");
   CHECK(r.exit_code == 2);
   CHECK(r.output.find("--baseline /nonexistent/sigcl") != std::string::npos);
+}
+
+TEST_CASE("bench/ort_options.py: every option set timed bare and in the sampler's loop") {
+  const std::string root = SIGCL_SOURCE_DIR;
+  INFO("bench/ort_options.py needs " + root + "/.venv with onnxruntime: run tools/venv.sh first");
+  REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
+  const auto r =
+      test::run_command(root + "/.venv/bin/python " + root + "/bench/ort_options.py --model " +
+                        root + "/tests/data/tiny.onnx --windows 1 --steps 2 --rounds 1");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  for (const char* row : {"peer default", "1 thread", "no spinning", "graph basic",
+                          "graph extended", "graph disabled", "parallel mode", "no arena"}) {
+    INFO(row);
+    CHECK(r.output.find(std::string("\n") + row + " ") != std::string::npos);
+  }
+  CHECK(r.output.find("loop ms/step") != std::string::npos);
+  const auto bad =
+      test::run_command(root + "/.venv/bin/python " + root + "/bench/ort_options.py --model " +
+                        root + "/tests/data/tiny.onnx --steps 0");
+  CHECK(bad.exit_code == 2);
 }
