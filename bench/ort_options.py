@@ -7,8 +7,8 @@ Every option set gets its own session over the same file. Per round, every set i
 (the order rotating), twice: `bare` is `steps` session.run calls on the feeds the sampler makes
 for its first step (the model alone), `loop` is the whole sampler call with `steps` steps, as
 bench/compare times it (bench/peers.py). The table has the medians over the rounds, per step.
-The defaults of bench/peers.py's session are the first set; a set that beats it by more than
-the spread says the peer should change.
+The first set is bench/peers.py's session itself; a set that beats it by more than the spread
+says the peer should change.
 """
 import argparse
 import os
@@ -21,47 +21,39 @@ sys.path.insert(0, os.path.join(ROOT, "bench"))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 
 import peers  # noqa: E402  (path set above)
+from compare import load_average  # noqa: E402
 
 
 def option_sets(cores):
-    """(name, settings) from bench/peers.py's session, one setting changed at a time, and a
-    few combinations."""
-    base = {"threads": cores, "spinning": True, "level": "all", "mode": "sequential",
-            "arena": True, "inter": 1}
-    sets = [("peer default", base)]
-
-    def vary(name, **changes):
-        sets.append((name, dict(base, **changes)))
-
-    vary("1 thread", threads=1)
-    vary("no spinning", spinning=False)
-    vary("graph basic", level="basic")
-    vary("graph extended", level="extended")
-    vary("graph disabled", level="disabled")
-    vary("parallel mode", mode="parallel", inter=cores)
-    vary("no arena", arena=False)
-    vary("no spinning, no arena", spinning=False, arena=False)
-    return sets
-
-
-def make_session(path, s):
+    """(name, adjust) pairs: the peer's own session (bench/peers.py's ort_session, unchanged),
+    then one ORT setting changed at a time, and one combination."""
     import onnxruntime as ort
 
-    opts = ort.SessionOptions()
-    opts.log_severity_level = 3
-    opts.intra_op_num_threads = s["threads"]
-    opts.inter_op_num_threads = s["inter"]
-    opts.graph_optimization_level = {
-        "disabled": ort.GraphOptimizationLevel.ORT_DISABLE_ALL,
-        "basic": ort.GraphOptimizationLevel.ORT_ENABLE_BASIC,
-        "extended": ort.GraphOptimizationLevel.ORT_ENABLE_EXTENDED,
-        "all": ort.GraphOptimizationLevel.ORT_ENABLE_ALL}[s["level"]]
-    opts.execution_mode = (ort.ExecutionMode.ORT_PARALLEL if s["mode"] == "parallel"
-                           else ort.ExecutionMode.ORT_SEQUENTIAL)
-    opts.enable_cpu_mem_arena = s["arena"]
-    opts.add_session_config_entry("session.intra_op.allow_spinning", "1" if s["spinning"] else "0")
-    opts.add_session_config_entry("session.inter_op.allow_spinning", "1" if s["spinning"] else "0")
-    return ort.InferenceSession(path, opts, providers=["CPUExecutionProvider"])
+    levels = ort.GraphOptimizationLevel
+
+    def spinning_off(o):
+        o.add_session_config_entry("session.intra_op.allow_spinning", "0")
+        o.add_session_config_entry("session.inter_op.allow_spinning", "0")
+
+    def arena_off(o):
+        o.enable_cpu_mem_arena = False
+
+    def parallel(o):
+        o.execution_mode = ort.ExecutionMode.ORT_PARALLEL
+        o.inter_op_num_threads = cores
+
+    def one_thread(o):
+        o.intra_op_num_threads = 1
+
+    def level(value):
+        return lambda o: setattr(o, "graph_optimization_level", value)
+
+    return [("peer default", None), ("1 thread", one_thread), ("no spinning", spinning_off),
+            ("graph basic", level(levels.ORT_ENABLE_BASIC)),
+            ("graph extended", level(levels.ORT_ENABLE_EXTENDED)),
+            ("graph disabled", level(levels.ORT_DISABLE_ALL)), ("parallel mode", parallel),
+            ("no arena", arena_off),
+            ("no spinning, no arena", lambda o: (spinning_off(o), arena_off(o)))]
 
 
 def main(argv=None):
@@ -95,8 +87,8 @@ def main(argv=None):
     sample(capture, [utterance], [], 0, 1, mode="none")
     sets = option_sets(args.threads)
     sessions = []
-    for name, s in sets:
-        session = make_session(args.model, s)
+    for name, adjust in sets:
+        session = peers.ort_session(args.model, args.threads, adjust)
         denoiser.session = session
         sample(denoiser, [utterance], [], 0, 2, mode="none")  # warm-up: first-call allocations
         sessions.append(session)
@@ -120,21 +112,15 @@ def main(argv=None):
             time.sleep(0.05)
         print(f"ort_options: round {r + 1}/{args.rounds}", file=sys.stderr)
 
-    with open("/proc/loadavg") as f:
-        load = f.read().split()[0]
+    import onnxruntime as ort
+
     print(f"{args.windows} windows, {args.steps} steps, {args.rounds} rounds, "
-          f"onnxruntime {peers_version()}, load after {load}")
+          f"onnxruntime {ort.__version__}, load after {load_average()}")
     print(f"{'options':28s} {'bare ms/step':>13s} {'loop ms/step':>13s} {'loop - bare':>12s}")
     for name, _ in sets:
         b = statistics.median(bare[name]) * 1e3
         lp = statistics.median(loop[name]) * 1e3
         print(f"{name:28s} {b:13.2f} {lp:13.2f} {lp - b:12.2f}")
-
-
-def peers_version():
-    import onnxruntime as ort
-
-    return ort.__version__
 
 
 if __name__ == "__main__":

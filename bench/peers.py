@@ -59,6 +59,20 @@ def synthetic_utterance(cfg, windows, seed):
     return Utterance(audio=audio, text_tokens=tokens)
 
 
+def ort_session(path, threads, adjust=None):
+    """The peer's ONNX Runtime CPU session: `threads` intra-op threads, one inter-op thread, the
+    rest ORT's defaults. `adjust(opts)` may change the options first (bench/ort_options.py)."""
+    import onnxruntime as ort
+
+    opts = ort.SessionOptions()
+    opts.log_severity_level = 3  # motion_mean/std are unused by the graph: ORT warns
+    opts.intra_op_num_threads = threads
+    opts.inter_op_num_threads = 1
+    if adjust:
+        adjust(opts)
+    return ort.InferenceSession(path, opts, providers=["CPUExecutionProvider"])
+
+
 class OrtDenoiser:
     """The ONNX file in an ONNX Runtime CPU session, called like the torch reference."""
 
@@ -68,11 +82,7 @@ class OrtDenoiser:
         from onnx_reference import config_from_metadata
 
         self.cfg = config_from_metadata(onnx.load(path, load_external_data=False))
-        opts = ort.SessionOptions()
-        opts.log_severity_level = 3  # motion_mean/std are unused by the graph: ORT warns
-        opts.intra_op_num_threads = threads
-        opts.inter_op_num_threads = 1
-        self.session = ort.InferenceSession(path, opts, providers=["CPUExecutionProvider"])
+        self.session = ort_session(path, threads)
         self.info = {"onnxruntime": ort.__version__, "provider": "CPUExecutionProvider",
                      "intra_op_threads": threads}
 

@@ -10,10 +10,20 @@
 
 using namespace sigcl;
 
-TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one run") {
+namespace {
+
+// The source tree, once its .venv (with onnxruntime) is there: every case here runs a Python peer.
+std::string venv_root() {
   const std::string root = SIGCL_SOURCE_DIR;
   INFO("bench/compare needs " + root + "/.venv with onnxruntime: run tools/venv.sh first");
   REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
+  return root;
+}
+
+}  // namespace
+
+TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one run") {
+  const std::string root = venv_root();
 
   // K = 4 is also a fit point, so the fit passes through its median (no extrapolation from
   // millisecond runs, which noise can send below zero).
@@ -54,9 +64,7 @@ TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one ru
 }
 
 TEST_CASE("bench/compare --baseline: a second sigcl binary interleaved, and the load recorded") {
-  const std::string root = SIGCL_SOURCE_DIR;
-  INFO("bench/compare needs " + root + "/.venv with onnxruntime: run tools/venv.sh first");
-  REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
+  const std::string root = venv_root();
   const std::string json = test::temp_dir() + "/compare_baseline.json";
   const auto r = test::run_command(root + "/bench/compare --model " + root +
                                    "/tests/data/tiny.onnx --windows 1 --steps 3 --fit-steps 1,3"
@@ -84,8 +92,7 @@ TEST_CASE("bench/compare --baseline: a second sigcl binary interleaved, and the 
 }
 
 TEST_CASE("bench/compare --baseline names the file when it is not an executable") {
-  const std::string root = SIGCL_SOURCE_DIR;
-  REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
+  const std::string root = venv_root();
   const auto r =
       test::run_command(root + "/bench/compare --model " + root +
                         "/tests/data/tiny.onnx --peers sigcl --baseline /nonexistent/sigcl");
@@ -94,9 +101,7 @@ TEST_CASE("bench/compare --baseline names the file when it is not an executable"
 }
 
 TEST_CASE("bench/ort_options.py: every option set timed bare and in the sampler's loop") {
-  const std::string root = SIGCL_SOURCE_DIR;
-  INFO("bench/ort_options.py needs " + root + "/.venv with onnxruntime: run tools/venv.sh first");
-  REQUIRE(std::filesystem::exists(root + "/.venv/bin/python"));
+  const std::string root = venv_root();
   const auto r =
       test::run_command(root + "/.venv/bin/python " + root + "/bench/ort_options.py --model " +
                         root + "/tests/data/tiny.onnx --windows 1 --steps 2 --rounds 1");
