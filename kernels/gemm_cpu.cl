@@ -37,48 +37,144 @@
 #error "GEMM_MR·GEMM_NV accumulators and GEMM_NV W vectors must fit 32 vector registers"
 #endif
 
-// One finished row segment [n0, n0 + GEMM_PW) of `row`, or its part below N: bias, activation
-// and residual added.
+// LayerNorm without its own pass (the post-LN encoder, docs/design.md#denoiser): a GEMM that
+// writes a LayerNorm's input S also writes, per row and panel, the mean and the centred sum of
+// squares (M2) of its GEMM_PW columns (stats_out, [M][ceil(N/GEMM_PW)][2]); a later GEMM
+// combines a row's partials (Chan's pairwise update, as exact as a two-pass variance) into its
+// mean μ and 1/σ and uses them in its epilogue:
+//   X side, LN(S)·Wᵀ + b with γ folded into W at load (W' = W·diag(γ), c = W'·1, b' = b + W·β):
+//     y = (S·W'ᵀ − μ·c)/σ + b'   (x_stats, fold_c; the layer's bias holds b')
+//   residual side, R = LN(S) = (S − μ)/σ·γ + β from S's raw rows (r_stats, r_gamma, r_beta).
+// So LN(S) is never written: no LayerNorm launch and no pass over the rows. The X side's
+// subtraction of μ·c loses digits as |μ|/σ grows (2e-6 relative against a float64 reference
+// at |μ| ≈ 2σ in the op harness, against ~1e-6 for the unfolded path).
+
+// (μ, 1/σ) of a row of `len` values from its per-panel partials.
+float2 gemm_ln_stats(__global const float* stats, const int row, const int len, const float eps) {
+  const int parts = (len + GEMM_PW - 1) / GEMM_PW;
+  const __global float* s = stats + (size_t)row * parts * 2;
+  float total = 0.0f;
+  for (int p = 0; p < parts; ++p) total += s[2 * p] * (float)min(GEMM_PW, len - p * GEMM_PW);
+  const float mean = total / (float)len;
+  float m2 = 0.0f;
+  for (int p = 0; p < parts; ++p) {
+    const float d = s[2 * p] - mean;
+    m2 += fma((float)min(GEMM_PW, len - p * GEMM_PW) * d, d, s[2 * p + 1]);
+  }
+  return (float2)(mean, 1.0f / sqrt(m2 / (float)len + eps));
+}
+
+// Named components, not .lo/.hi: unoptimised (as on Oclgrind, docs/oclgrind.md) a .lo/.hi
+// swizzle is a shufflevector whose undefined operand the uninitialized-value check takes in.
+inline float gemm_hsum16(float16 v) {
+  return (((v.s0 + v.s1) + (v.s2 + v.s3)) + ((v.s4 + v.s5) + (v.s6 + v.s7))) +
+         (((v.s8 + v.s9) + (v.sa + v.sb)) + ((v.sc + v.sd) + (v.se + v.sf)));
+}
+
+// One finished row segment [n0, n0 + GEMM_PW) of `row`, or its part below N: the X-side
+// LayerNorm (x_ln = (μ, 1/σ) of the row's X, when fold_c), bias, activation, the residual (its
+// own LayerNorm r_ln when r_gamma), and the segment's partial statistics when stats_out.
+// fold_c, r_gamma (with r_beta) and stats_out may be null.
 void gemm_cpu_store_row(float16* acc, const int row, const int n0, const int N,
-                        __global const float* bias, __global float* Y, const int y_off,
+                        __global const float* bias, __global const float* fold_c,
+                        __global const float* r_gamma, __global const float* r_beta,
+                        __global float* stats_out, __global float* Y, const int y_off,
                         const int ldy, __global const float* R, const int r_off, const int ldr,
-                        const int act) {
+                        const int act, const float2 x_ln, const float2 r_ln) {
   __global float* y = Y + y_off + (size_t)row * ldy + n0;
   const __global float* r = R ? R + r_off + (size_t)row * ldr + n0 : 0;
+  const bool full = n0 + GEMM_PW <= N;
   float16 v[GEMM_NV];
 #pragma unroll
-  for (int j = 0; j < GEMM_NV; ++j) v[j] = gemm_activate16(acc[j] + vload16(j, bias + n0), act);
-  if (n0 + GEMM_PW <= N) {
+  for (int j = 0; j < GEMM_NV; ++j) {
+    float16 t = acc[j];
+    if (fold_c) t = fma(-x_ln.x, vload16(j, fold_c + n0), t) * x_ln.y;
+    v[j] = gemm_activate16(t + vload16(j, bias + n0), act);
+  }
+  const int n_valid = min(GEMM_PW, N - n0);
+  float t[GEMM_PW];
+  if (r) {
 #pragma unroll
     for (int j = 0; j < GEMM_NV; ++j) {
-      if (r) v[j] += vload16(j, r);
-      vstore16(v[j], j, y);
+      float16 rv;
+      if (full) {
+        rv = vload16(j, r);
+      } else {
+        float rt[16];
+        for (int q = 0; q < 16; ++q) rt[q] = 16 * j + q < n_valid ? r[16 * j + q] : 0.0f;
+        rv = vload16(0, rt);
+      }
+      if (r_gamma)
+        rv = fma((rv - r_ln.x) * r_ln.y, vload16(j, r_gamma + n0), vload16(j, r_beta + n0));
+      v[j] += rv;
     }
+  }
+  if (stats_out) {
+    // Mean and M2 of the segment's n_valid columns: in vectors for a whole panel, else through t.
+    float mean, m2 = 0.0f;
+    if (full) {
+      float16 sum = 0.0f, sq = 0.0f;
+#pragma unroll
+      for (int j = 0; j < GEMM_NV; ++j) sum += v[j];
+      mean = gemm_hsum16(sum) / (float)GEMM_PW;
+#pragma unroll
+      for (int j = 0; j < GEMM_NV; ++j) {
+        const float16 d = v[j] - mean;
+        sq = fma(d, d, sq);
+      }
+      m2 = gemm_hsum16(sq);
+    } else {
+#pragma unroll
+      for (int j = 0; j < GEMM_NV; ++j) vstore16(v[j], j, t);
+      float total = 0.0f;
+      for (int q = 0; q < n_valid; ++q) total += t[q];
+      mean = total / (float)n_valid;
+      for (int q = 0; q < n_valid; ++q) m2 = fma(t[q] - mean, t[q] - mean, m2);
+    }
+    const int parts = (N + GEMM_PW - 1) / GEMM_PW;
+    __global float* st = stats_out + ((size_t)row * parts + n0 / GEMM_PW) * 2;
+    st[0] = mean;
+    st[1] = m2;
+  }
+  if (full) {
+#pragma unroll
+    for (int j = 0; j < GEMM_NV; ++j) vstore16(v[j], j, y);
     return;
   }
-  float t[GEMM_PW];
 #pragma unroll
   for (int j = 0; j < GEMM_NV; ++j) vstore16(v[j], j, t);
-  for (int j = 0; j < N - n0; ++j) y[j] = r ? t[j] + r[j] : t[j];
+  for (int j = 0; j < n_valid; ++j) y[j] = t[j];
 }
 
 // Work-item (i, j): panels [i·panels_per_item, …) × rows [j·rows_per_item, …), row block by row
-// block, each against every panel of the item.
+// block, each against every panel of the item. x_stats / r_stats: the partial statistics of X's
+// and R's rows (see above), or null.
 __kernel void gemm_cpu(const int M, const int N, const int K, __global const float* X,
                        const int x_off, const int ldx, __global const float* Wp,
                        __global const float* bias, __global float* Y, const int y_off,
                        const int ldy, __global const float* R, const int r_off, const int ldr,
-                       const int act, const int rows_per_item, const int panels_per_item) {
+                       const int act, const int rows_per_item, const int panels_per_item,
+                       __global const float* x_stats, __global const float* fold_c,
+                       __global const float* r_stats, __global const float* r_gamma,
+                       __global const float* r_beta, __global float* stats_out, const float eps) {
   const int panels = (N + GEMM_PW - 1) / GEMM_PW;
   const int p_begin = get_global_id(0) * panels_per_item;
   const int p_end = min(p_begin + panels_per_item, panels);
   const int m_begin = get_global_id(1) * rows_per_item;
   const int m_end = min(m_begin + rows_per_item, M);
+  const __global float* fold = x_stats ? fold_c : 0;
+  const __global float* gamma = r_stats ? r_gamma : 0;
   for (int m0 = m_begin; m0 < m_end; m0 += GEMM_MR) {
     const __global float* x = X + x_off + (size_t)m0 * ldx;
     int row_off[GEMM_MR];  // rows past M read the last row again (computed, never stored)
+    float2 x_ln[GEMM_MR], r_ln[GEMM_MR];
 #pragma unroll
-    for (int i = 0; i < GEMM_MR; ++i) row_off[i] = (min(m0 + i, M - 1) - m0) * ldx;
+    for (int i = 0; i < GEMM_MR; ++i) {
+      const int row = min(m0 + i, M - 1);
+      row_off[i] = (row - m0) * ldx;
+      x_ln[i] = x_stats ? gemm_ln_stats(x_stats, row, K, eps) : (float2)(0.0f, 1.0f);
+      r_ln[i] = r_stats ? gemm_ln_stats(r_stats, row, N, eps) : (float2)(0.0f, 1.0f);
+    }
     for (int p = p_begin; p < p_end; ++p) {
       const int n0 = p * GEMM_PW;
       const __global float* w_panel = Wp + (size_t)p * K * GEMM_PW;
@@ -104,7 +200,8 @@ __kernel void gemm_cpu(const int M, const int N, const int K, __global const flo
 #pragma unroll
       for (int i = 0; i < GEMM_MR; ++i)
         if (m0 + i < m_end)
-          gemm_cpu_store_row(acc[i], m0 + i, n0, N, bias, Y, y_off, ldy, R, r_off, ldr, act);
+          gemm_cpu_store_row(acc[i], m0 + i, n0, N, bias, fold, gamma, r_beta, stats_out, Y,
+                             y_off, ldy, R, r_off, ldr, act, x_ln[i], r_ln[i]);
     }
   }
 }

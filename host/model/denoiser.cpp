@@ -20,10 +20,19 @@ ops::LinearArgs dense(int M, const cl::Buffer& x, const cl::Buffer& y,
   return ops::LinearArgs::dense(M, x, y, act);
 }
 
+// The LayerNorms fold into the GEMMs where every encoder GEMM can be the cpu variant: on CPU
+// devices, unless SIGCL_GEMM_VARIANT forces another.
+bool fold_layernorms(const cl::Context& ctx, const model_io::Config& cfg) {
+  const auto forced = ops::forced_variant_from_env();
+  return ctx.device().is_cpu() && cfg.n_layers > 0 && (!forced || *forced == ops::GemmVariant::cpu);
+}
+
 }  // namespace
 
 Denoiser::Denoiser(cl::Context& ctx, const model_io::Model& model)
-    : ctx_(ctx), config_(model.config), weights_(upload_weights(ctx, model)) {
+    : ctx_(ctx),
+      config_(model.config),
+      weights_(upload_weights(ctx, model, fold_layernorms(ctx, model.config))) {
   // Attention and LayerNorm choose their kernel variant by measurement; doing it at load keeps
   // the measurement (and its buffers) out of the first batch.
   const int D = config_.d_model;
@@ -117,6 +126,11 @@ Workspace Denoiser::workspace(int B, int N) const {
   ws.sum = floats(ctx_, rows * cfg.d_model);
   ws.ff = floats(ctx_, rows * cfg.d_ff);
   ws.x0 = floats(ctx_, rows * cfg.feature_dim);
+  if (weights_.layernorms_folded) {
+    const std::size_t stats = ops::gemm_stats_floats(int(rows), cfg.d_model);
+    ws.sum_stats = floats(ctx_, stats);
+    ws.seq_stats = floats(ctx_, stats);
+  }
   return ws;
 }
 
@@ -143,9 +157,20 @@ void Denoiser::predict(const Conditioning& cond, const cl::Buffer& x_t,
   attn.head_dim = D / cfg.n_heads;
   attn.qkv.buffer = &ws.qkv;
   attn.out.buffer = &ws.attn;
+  if (weights_.layernorms_folded)
+    encoder_folded(M, attn, ws);
+  else
+    encoder(M, attn, ws);
+}
+
+// The encoder (post-LN, torch TransformerEncoderLayer with norm_first = False:
+// x = norm1(x + SA(x)); x = norm2(x + FF(x))) and motion_out, with LayerNorm kernels; the
+// residuals are fused into the GEMMs. motion_out runs over every row; the token rows are skipped
+// by readers through x0_layout().
+void Denoiser::encoder(int M, const ops::AttentionArgs& attn, Workspace& ws) const {
+  const auto& cfg = config_;
+  const int D = cfg.d_model;
   for (const auto& layer : weights_.layers) {
-    // Post-LN (torch TransformerEncoderLayer, norm_first = False):
-    // x = norm1(x + SA(x)); x = norm2(x + FF(x)). Residuals are fused into the GEMMs.
     ops::linear(ctx_, layer.in_proj, dense(M, ws.seq, ws.qkv));
     ops::attention(ctx_, attn);
     ops::LinearArgs out_proj = dense(M, ws.attn, ws.sum);
@@ -160,8 +185,45 @@ void Denoiser::predict(const Conditioning& cond, const cl::Buffer& x_t,
     ops::layernorm(ctx_, ws.sum, layer.norm2_weight, layer.norm2_bias, ws.seq, M, D,
                    cfg.layer_norm_eps);
   }
-  // motion_out over every row; the token rows are skipped by readers through x0_layout().
   ops::linear(ctx_, weights_.motion_out, dense(M, ws.seq, ws.x0));
 }
 
+// The encoder and motion_out with the LayerNorms folded into the GEMMs (weights.h): the residual
+// sums alternate between ws.sum (out-projection: x + SA(x)) and ws.seq (FF2: x + FF(x)), each
+// written with its row statistics, and the GEMMs that read a LayerNorm of either (as X or as
+// the residual) apply it from those statistics. Layer 0 reads ws.seq as the film/token rows.
+void Denoiser::encoder_folded(int M, const ops::AttentionArgs& attn, Workspace& ws) const {
+  const float eps = config_.layer_norm_eps;
+  const ops::LayerNormInput none;
+  for (std::size_t l = 0; l < weights_.layers.size(); ++l) {
+    const auto& layer = weights_.layers[l];
+    const EncoderLayerWeights* prev = l ? &weights_.layers[l - 1] : nullptr;
+    // norm2 of the layer before (identity for layer 0) on ws.seq.
+    const ops::LayerNormInput seq_x =
+        prev ? ops::LayerNormInput{&ws.seq_stats, nullptr, nullptr, eps} : none;
+    const ops::LayerNormInput seq_r =
+        prev ? ops::LayerNormInput{&ws.seq_stats, &prev->norm2_weight, &prev->norm2_bias, eps}
+             : none;
+    ops::LinearArgs qkv = dense(M, ws.seq, ws.qkv);
+    qkv.x_ln = seq_x;
+    ops::linear(ctx_, layer.in_proj, qkv);
+    ops::attention(ctx_, attn);
+    ops::LinearArgs out_proj = dense(M, ws.attn, ws.sum);
+    out_proj.residual.buffer = &ws.seq;
+    out_proj.residual_ln = seq_r;
+    out_proj.stats_out = &ws.sum_stats;
+    ops::linear(ctx_, layer.out_proj, out_proj);
+    ops::LinearArgs ff_in = dense(M, ws.sum, ws.ff, ops::Activation::gelu);
+    ff_in.x_ln = {&ws.sum_stats, nullptr, nullptr, eps};
+    ops::linear(ctx_, layer.linear1, ff_in);
+    ops::LinearArgs ff_out = dense(M, ws.ff, ws.seq);
+    ff_out.residual.buffer = &ws.sum;
+    ff_out.residual_ln = {&ws.sum_stats, &layer.norm1_weight, &layer.norm1_bias, eps};
+    ff_out.stats_out = &ws.seq_stats;
+    ops::linear(ctx_, layer.linear2, ff_out);
+  }
+  ops::LinearArgs out = dense(M, ws.seq, ws.x0);
+  out.x_ln = {&ws.seq_stats, nullptr, nullptr, eps};
+  ops::linear(ctx_, weights_.motion_out, out);
+}
 }  // namespace sigcl::model

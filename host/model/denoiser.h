@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "host/model/weights.h"
+#include "host/ops/attention.h"
 #include "host/ops/row_layout.h"
 #include "model_io/model.h"
 
@@ -29,8 +30,11 @@ struct Workspace {
   cl::Buffer qkv;   // [B·(N+1), 3·d_model]
   cl::Buffer attn;  // [B·(N+1), d_model]
   cl::Buffer sum;   // [B·(N+1), d_model]: pre-LayerNorm residual sums
-  cl::Buffer ff;    // [B·(N+1), d_ff]
-  cl::Buffer x0;    // [B·(N+1), C]: the prediction, token rows included (layout x0_layout())
+  // With the LayerNorms folded (DeviceWeights::layernorms_folded): the row statistics of sum
+  // and of seq, which then holds the second residual sum of each layer.
+  cl::Buffer sum_stats, seq_stats;
+  cl::Buffer ff;  // [B·(N+1), d_ff]
+  cl::Buffer x0;  // [B·(N+1), C]: the prediction, token rows included (layout x0_layout())
   ops::RowLayout x0_layout() const { return ops::RowLayout::with_token(frames); }
 };
 
@@ -63,6 +67,10 @@ class Denoiser {
 
  private:
   cl::Context& ctx_;
+  // The encoder layers and motion_out of predict(): with LayerNorm kernels, or folded.
+  void encoder(int M, const ops::AttentionArgs& attn, Workspace& ws) const;
+  void encoder_folded(int M, const ops::AttentionArgs& attn, Workspace& ws) const;
+
   model_io::Config config_;
   DeviceWeights weights_;
 };

@@ -10,6 +10,8 @@ namespace sigcl::model {
 
 struct EncoderLayerWeights {
   ops::PackedLinear in_proj, out_proj, linear1, linear2;
+  // γ, β of the two LayerNorms, zero-padded to whole GEMM panels (ops::pad_to_panels) for the
+  // GEMM epilogues that apply them to a residual; the LayerNorm kernel reads the first d_model.
   cl::Buffer norm1_weight, norm1_bias, norm2_weight, norm2_bias;
 };
 
@@ -25,8 +27,14 @@ struct DeviceWeights {
   cl::Buffer text_emb;                 // [vocab, d_text]
   cl::Buffer pe;                       // [pe_rows, d_model]
   cl::Buffer motion_mean, motion_std;  // [C]
+  // Each linear that reads a LayerNorm's output has that LayerNorm folded in
+  // (ops::prepare_linear_after_layernorm): layer l's in_proj norm2 of layer l − 1 (l ≥ 1),
+  // linear1 its own norm1, motion_out the last layer's norm2; every encoder linear then uses the
+  // cpu GEMM, which carries the LayerNorms' statistics (Denoiser::predict).
+  bool layernorms_folded = false;
 };
 
-DeviceWeights upload_weights(cl::Context& ctx, const model_io::Model& model);
+// fold_layernorms: as DeviceWeights::layernorms_folded describes.
+DeviceWeights upload_weights(cl::Context& ctx, const model_io::Model& model, bool fold_layernorms);
 
 }  // namespace sigcl::model

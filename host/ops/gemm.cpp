@@ -6,6 +6,7 @@
 #include "host/common/error.h"
 #include "host/ops/gemm_launch.h"
 #include "host/ops/gemm_tuning.h"
+#include "host/ops/launch.h"
 
 namespace sigcl::ops {
 namespace {
@@ -109,6 +110,74 @@ PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, in
   return layer;
 }
 
+PackedLinear prepare_linear_after_layernorm(cl::Context& ctx, const float* W, const float* b,
+                                            const float* gamma, const float* beta, int N, int K) {
+  if (N < 1 || K < 1)
+    throw InputError("prepare_linear_after_layernorm: weight shape [" + std::to_string(N) + ", " +
+                     std::to_string(K) + "] must be positive");
+  std::vector<float> folded(std::size_t(N) * K), bias(N);
+  std::vector<float> c(std::size_t(N + kPanel - 1) / kPanel * kPanel, 0.0f);
+  for (int n = 0; n < N; ++n) {
+    double shift = b ? b[n] : 0.0, sum = 0.0;
+    for (int k = 0; k < K; ++k) {
+      const std::size_t i = std::size_t(n) * K + k;
+      folded[i] = W[i] * gamma[k];
+      shift += double(W[i]) * beta[k];
+      sum += folded[i];
+    }
+    bias[n] = float(shift);
+    c[n] = float(sum);
+  }
+  PrepareOptions cpu;
+  cpu.variant = GemmVariant::cpu;
+  PackedLinear layer = prepare_linear(ctx, folded.data(), bias.data(), N, K, cpu);
+  layer.fold_c = ctx.upload(c);
+  return layer;
+}
+
+std::size_t gemm_stats_floats(int rows, int width) {
+  return std::size_t(rows) * ((width + kPanel - 1) / kPanel) * 2;
+}
+
+cl::Buffer pad_to_panels(cl::Context& ctx, const std::vector<float>& v) {
+  std::vector<float> padded((v.size() + kPanel - 1) / kPanel * kPanel, 0.0f);
+  std::copy(v.begin(), v.end(), padded.begin());
+  return ctx.upload(padded);
+}
+
+namespace {
+
+// The LayerNorm fields of a linear's arguments (gemm_cpu only).
+void check_layernorm_args(GemmVariant variant, const PackedLinear& layer, const LinearArgs& a) {
+  const bool any = a.x_ln.stats || a.residual_ln.stats || a.stats_out;
+  if (any && variant != GemmVariant::cpu)
+    throw InputError(std::string("linear: LayerNorm statistics need the cpu variant, not ") +
+                     variant_name(variant));
+  if (layer.fold_c && !a.x_ln.stats)
+    throw InputError("linear: the layer was prepared after a LayerNorm; x_ln.stats is missing");
+  if (a.x_ln.stats) {
+    if (!layer.fold_c)
+      throw InputError("linear: x_ln needs a layer from prepare_linear_after_layernorm");
+    require_elements("linear", "x_ln.stats", *a.x_ln.stats, gemm_stats_floats(a.M, layer.K));
+  }
+  if (a.residual_ln.stats) {
+    if (!a.residual.buffer) throw InputError("linear: residual_ln without a residual");
+    if (!a.residual_ln.gamma || !a.residual_ln.beta)
+      throw InputError("linear: residual_ln needs gamma and beta");
+    const std::size_t padded = (layer.N + kPanel - 1) / kPanel * kPanel;
+    require_elements("linear", "residual_ln.stats", *a.residual_ln.stats,
+                     gemm_stats_floats(a.M, layer.N));
+    require_elements("linear", "residual_ln.gamma", *a.residual_ln.gamma, padded);
+    require_elements("linear", "residual_ln.beta", *a.residual_ln.beta, padded);
+  }
+  if (a.x_ln.stats && a.residual_ln.stats && a.x_ln.eps != a.residual_ln.eps)
+    throw InputError("linear: x_ln and residual_ln must share one eps");
+  if (a.stats_out)
+    require_elements("linear", "stats_out", *a.stats_out, gemm_stats_floats(a.M, layer.N));
+}
+
+}  // namespace
+
 void linear_with(cl::Context& ctx, GemmVariant variant, const PackedLinear& layer,
                  const LinearArgs& a) {
   if (a.M < 1) throw InputError("linear: M must be ≥ 1, got " + std::to_string(a.M));
@@ -119,6 +188,7 @@ void linear_with(cl::Context& ctx, GemmVariant variant, const PackedLinear& laye
     if (same_buffer(a.residual, a.y)) throw InputError("linear: the residual must not alias Y");
   }
   if (same_buffer(a.x, a.y)) throw InputError("linear: Y must not alias X");
+  check_layernorm_args(variant, layer, a);
   const cl::Buffer& weights = variant == GemmVariant::cpu ? layer.panels : layer.plain;
   if (!weights)
     throw RuntimeError(std::string("linear: the layer was not prepared for variant ") +

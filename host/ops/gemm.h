@@ -23,6 +23,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "host/ops/gemm_tiled_config.h"
 #include "host/ops/gemm_view.h"
@@ -47,12 +48,27 @@ int gemm_bucket(int M);                 // 0: M ≤ 32, 1: M ≤ 512, 2: larger
 int gemm_bucket_representative(int b);  // 16, 197, 1576 (one window of 197 tokens, eight)
 const char* gemm_bucket_name(int b);
 
+// LayerNorm folded into the GEMMs around it (cpu variant only; kernels/gemm_cpu.cl): a linear
+// that writes S also writes per-row statistics of S (stats_out, gemm_stats_floats(M, N) floats),
+// and a later linear reads LN(S) through them — as X, when the layer was prepared with
+// prepare_linear_after_layernorm, or as the residual, with the LayerNorm's γ and β — without
+// LN(S) ever being written.
+struct LayerNormInput {
+  const cl::Buffer* stats = nullptr;  // the rows' statistics; nullptr = the input is used as is
+  const cl::Buffer* gamma = nullptr;  // residual only: pad_to_panels(γ), pad_to_panels(β)
+  const cl::Buffer* beta = nullptr;
+  float eps = 1e-5f;
+};
+
 struct LinearArgs {
   int M = 0;
   MatrixView x;         // [M, K]
   MatrixView y;         // [M, N]
   MatrixView residual;  // [M, N], added after the activation; buffer nullptr = none
   Activation act = Activation::none;
+  LayerNormInput x_ln;                    // X = S with stats: the layer sees LN(S)
+  LayerNormInput residual_ln;             // residual = S with stats, γ, β: LN(S) is added
+  const cl::Buffer* stats_out = nullptr;  // Y's row statistics, for a LayerNorm of Y downstream
   static LinearArgs dense(int M, const cl::Buffer& x, const cl::Buffer& y,
                           Activation act = Activation::none);
 };
@@ -65,6 +81,7 @@ struct PackedLinear {
   cl::Buffer panels;  // [ceil(N/panel_width)][K][panel_width], zero past N (cpu)
   cl::Buffer plain;   // [N][K] as given (tiled, clblast)
   cl::Buffer bias;    // [ceil(N/panel_width)·panel_width], zero past N (all); nullptr b: zeros
+  cl::Buffer fold_c;  // prepared after a LayerNorm: c = W'·1, padded as bias (cpu)
   GemmVariant variant_for(int M) const { return variant[gemm_bucket(M)]; }
 };
 
@@ -78,6 +95,16 @@ struct PrepareOptions {
 // W [N, K] row-major, b [N] (or nullptr): uploads the layouts the chosen variants need.
 PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, int N, int K,
                             const PrepareOptions& options = {});
+
+// The layer LN(S)·Wᵀ + b as a GEMM on S's raw rows (cpu variant): W' = W·diag(γ) and
+// b' = b + W·β are packed, and c = W'·1 kept for the epilogue, which computes
+// (S·W'ᵀ − μ·c)/σ + b' from the rows' statistics (LinearArgs::x_ln).
+PackedLinear prepare_linear_after_layernorm(cl::Context& ctx, const float* W, const float* b,
+                                            const float* gamma, const float* beta, int N, int K);
+// Floats of the statistics of `rows` rows of `width` values (LinearArgs::stats_out).
+std::size_t gemm_stats_floats(int rows, int width);
+// v zero-padded to whole panels: what the epilogue's vector loads of γ and β read.
+cl::Buffer pad_to_panels(cl::Context& ctx, const std::vector<float>& v);
 
 // Runs the variant chosen for args.M. Bad shapes or views throw InputError.
 void linear(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& args);

@@ -60,7 +60,9 @@ std::string profile_label(const cl::Context& ctx, const char* kernel, const Pack
                           const LinearArgs& a) {
   if (!ctx.profiler()) return kernel;
   return std::string(kernel) + " n=" + std::to_string(layer.N) + " k=" + std::to_string(layer.K) +
-         (a.act != Activation::none ? " act" : "") + (a.residual.buffer ? " +res" : "");
+         (a.x_ln.stats ? " ln" : "") + (a.act != Activation::none ? " act" : "") +
+         (a.residual.buffer ? (a.residual_ln.stats ? " +ln res" : " +res") : "") +
+         (a.stats_out ? " stats" : "");
 }
 
 }  // namespace
@@ -74,8 +76,12 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
   cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu",
                                     "-DGEMM_MR=" + std::to_string(kCpuRows) +
                                         " -DGEMM_NV=" + std::to_string(layer.panel_width / 16));
+  auto mem = [](const cl::Buffer* b) { return b ? b->get() : cl_mem(nullptr); };
   k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.panels, layer.bias, v.y, v.y_off, v.ldy,
-         v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item);
+         v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item, mem(a.x_ln.stats),
+         mem(a.x_ln.stats ? &layer.fold_c : nullptr), mem(a.residual_ln.stats),
+         mem(a.residual_ln.gamma), mem(a.residual_ln.beta), mem(a.stats_out),
+         a.x_ln.stats ? a.x_ln.eps : a.residual_ln.eps);
   ctx.launch(k, cl::Range(gx, gy), cl::Range(1, 1), profile_label(ctx, "gemm_cpu", layer, a));
 }
 

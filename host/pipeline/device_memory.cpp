@@ -7,6 +7,7 @@
 
 #include "host/common/error.h"
 #include "host/motion/skeleton.h"
+#include "host/ops/gemm.h"
 #include "host/ops/jmi.h"
 #include "host/runtime/cl_check.h"
 
@@ -81,6 +82,8 @@ BatchFootprint batch_footprint(const model_io::Config& c, int windows, int steps
   t.alloc(rows1 * 3 * d * kFloat);
   t.alloc(rows1 * c.d_ff * kFloat);
   t.alloc(rows1 * C * kFloat);
+  // The row statistics of the folded LayerNorms (CPU devices; counted everywhere: a bound).
+  for (int i = 0; i < 2; ++i) t.alloc(ops::gemm_stats_floats(int(rows1), d) * kFloat);
   t.alloc(rows * C * kFloat);
   return t.result();
 }
