@@ -49,10 +49,26 @@
 // subtraction of μ·c loses digits as |μ|/σ grows (2e-6 relative against a float64 reference
 // at |μ| ≈ 2σ in the op harness, against ~1e-6 for the unfolded path).
 
-// (μ, 1/σ) of a row of `len` values from its per-panel partials.
+inline float gemm_hsum8(float8 v) {
+  const float4 t = v.lo + v.hi;
+  return (t.x + t.y) + (t.z + t.w);
+}
+
+inline float gemm_hsum16(float16 v) { return gemm_hsum8(v.lo + v.hi); }
+
+// (μ, 1/σ) of a row of `len` values from its per-panel partials; in vectors when the row is
+// eight whole panels (d_model = 512), the combination every item repeats for its rows.
 float2 gemm_ln_stats(__global const float* stats, const int row, const int len, const float eps) {
   const int parts = (len + GEMM_PW - 1) / GEMM_PW;
   const __global float* s = stats + (size_t)row * parts * 2;
+  if (len == 8 * GEMM_PW) {
+    const float16 pm = vload16(0, s);  // (mean, M2) of each panel
+    const float8 means = pm.even;
+    const float mean = gemm_hsum8(means) * 0.125f;
+    const float8 d = means - mean;
+    const float m2 = fma((float)GEMM_PW, gemm_hsum8(d * d), gemm_hsum8(pm.odd));
+    return (float2)(mean, 1.0f / sqrt(m2 / (float)len + eps));
+  }
   float total = 0.0f;
   for (int p = 0; p < parts; ++p) total += s[2 * p] * (float)min(GEMM_PW, len - p * GEMM_PW);
   const float mean = total / (float)len;
@@ -64,12 +80,6 @@ float2 gemm_ln_stats(__global const float* stats, const int row, const int len, 
   return (float2)(mean, 1.0f / sqrt(m2 / (float)len + eps));
 }
 
-// Named components, not .lo/.hi: unoptimised (as on Oclgrind, docs/oclgrind.md) a .lo/.hi
-// swizzle is a shufflevector whose undefined operand the uninitialized-value check takes in.
-inline float gemm_hsum16(float16 v) {
-  return (((v.s0 + v.s1) + (v.s2 + v.s3)) + ((v.s4 + v.s5) + (v.s6 + v.s7))) +
-         (((v.s8 + v.s9) + (v.sa + v.sb)) + ((v.sc + v.sd) + (v.se + v.sf)));
-}
 
 // One finished row segment [n0, n0 + GEMM_PW) of `row`, or its part below N: the X-side
 // LayerNorm (x_ln = (μ, 1/σ) of the row's X, when fold_c), bias, activation, the residual (its
