@@ -14,10 +14,10 @@ cl::Buffer upload_tensor(cl::Context& ctx, const model_io::Tensor& t) {
 
 // A torch Linear: weight [out, in], bias [out].
 ops::PackedLinear linear(cl::Context& ctx, const model_io::Model& m, const std::string& weight,
-                         const std::string& bias) {
+                         const std::string& bias, const ops::PrepareOptions& options = {}) {
   const auto& w = m.tensor(weight);
   return ops::prepare_linear(ctx, w.f32(), m.tensor(bias).f32(), static_cast<int>(w.shape[0]),
-                             static_cast<int>(w.shape[1]));
+                             static_cast<int>(w.shape[1]), options);
 }
 
 ops::PackedLinear linear(cl::Context& ctx, const model_io::Model& m, const std::string& prefix) {
@@ -25,13 +25,11 @@ ops::PackedLinear linear(cl::Context& ctx, const model_io::Model& m, const std::
 }
 
 // The cpu variant, as the folded LayerNorms need (DeviceWeights::layernorms_folded).
-ops::PackedLinear cpu_linear(cl::Context& ctx, const model_io::Model& m, const std::string& weight,
-                             const std::string& bias) {
-  const auto& w = m.tensor(weight);
+ops::PackedLinear cpu_linear(cl::Context& ctx, const model_io::Model& m,
+                             const std::string& prefix) {
   ops::PrepareOptions cpu;
   cpu.variant = ops::GemmVariant::cpu;
-  return ops::prepare_linear(ctx, w.f32(), m.tensor(bias).f32(), static_cast<int>(w.shape[0]),
-                             static_cast<int>(w.shape[1]), cpu);
+  return linear(ctx, m, prefix + ".weight", prefix + ".bias", cpu);
 }
 
 // The linear `weight`, `bias` applied to LayerNorm `norm`'s output.
@@ -44,6 +42,8 @@ ops::PackedLinear linear_after(cl::Context& ctx, const model_io::Model& m,
       m.tensor(norm + ".bias").f32(), static_cast<int>(w.shape[0]), static_cast<int>(w.shape[1]));
 }
 
+std::string layer_prefix(int l) { return "encoder.layers." + std::to_string(l) + "."; }
+
 cl::Buffer padded(cl::Context& ctx, const model_io::Tensor& t) {
   return ops::pad_to_panels(ctx, std::vector<float>(t.f32(), t.f32() + t.bytes() / sizeof(float)));
 }
@@ -53,8 +53,7 @@ cl::Buffer padded(cl::Context& ctx, const model_io::Tensor& t) {
 DeviceWeights upload_weights(cl::Context& ctx, const model_io::Model& m, bool fold_layernorms) {
   DeviceWeights w;
   w.layernorms_folded = fold_layernorms;
-  const std::string last_norm2 =
-      "encoder.layers." + std::to_string(m.config.n_layers - 1) + ".norm2";
+  const std::string last_norm2 = layer_prefix(m.config.n_layers - 1) + "norm2";
   w.motion_in = linear(ctx, m, "motion_in");
   w.film_in = linear(ctx, m, "film.0");
   w.film_out = linear(ctx, m, "film.2");
@@ -65,17 +64,17 @@ DeviceWeights upload_weights(cl::Context& ctx, const model_io::Model& m, bool fo
                      ? linear_after(ctx, m, "motion_out.weight", "motion_out.bias", last_norm2)
                      : linear(ctx, m, "motion_out");
   for (int l = 0; l < m.config.n_layers; ++l) {
-    const std::string p = "encoder.layers." + std::to_string(l) + ".";
+    const std::string p = layer_prefix(l);
     EncoderLayerWeights layer;
     const std::string qkv_w = p + "self_attn.in_proj_weight", qkv_b = p + "self_attn.in_proj_bias";
     if (fold_layernorms) {
-      const std::string prev_norm2 = "encoder.layers." + std::to_string(l - 1) + ".norm2";
-      layer.in_proj = l == 0 ? cpu_linear(ctx, m, qkv_w, qkv_b)
-                             : linear_after(ctx, m, qkv_w, qkv_b, prev_norm2);
-      layer.out_proj =
-          cpu_linear(ctx, m, p + "self_attn.out_proj.weight", p + "self_attn.out_proj.bias");
+      ops::PrepareOptions cpu;
+      cpu.variant = ops::GemmVariant::cpu;
+      layer.in_proj = l == 0 ? linear(ctx, m, qkv_w, qkv_b, cpu)
+                             : linear_after(ctx, m, qkv_w, qkv_b, layer_prefix(l - 1) + "norm2");
+      layer.out_proj = cpu_linear(ctx, m, p + "self_attn.out_proj");
       layer.linear1 = linear_after(ctx, m, p + "linear1.weight", p + "linear1.bias", p + "norm1");
-      layer.linear2 = cpu_linear(ctx, m, p + "linear2.weight", p + "linear2.bias");
+      layer.linear2 = cpu_linear(ctx, m, p + "linear2");
     } else {
       layer.in_proj = linear(ctx, m, qkv_w, qkv_b);
       layer.out_proj = linear(ctx, m, p + "self_attn.out_proj");

@@ -1,8 +1,8 @@
 // Harness cases for the LayerNorm folded into the GEMMs (gemm.h, LayerNormInput): a producer
 // writes S = X0·W0ᵀ + b0 + R0 and its row statistics; one consumer computes
 // act(LN(S)·W1ᵀ + b1) from S's raw rows (the layer prepared after the LayerNorm), another
-// Z·W2ᵀ + b2 + LN(S) (the LayerNorm on the residual). References in double precision: S from the inputs, both consumers
-// from the device's S, so each stage is checked on its own.
+// Z·W2ᵀ + b2 + LN(S) (the LayerNorm on the residual). References in double precision: S from the
+// inputs, both consumers from the device's S, so each stage is checked on its own.
 #include <cmath>
 
 #include "host/ops/gemm.h"
@@ -83,15 +83,15 @@ OpCase make_case(const LnSpec& s) {
             prepare_linear(ctx, w0.data(), b0.data(), s.D, s.K0, cpu));
         auto after_ln = std::make_shared<PackedLinear>(prepare_linear_after_layernorm(
             ctx, w1.data(), b1.data(), gamma.data(), beta.data(), s.N1, s.D));
-        auto residual_layer = std::make_shared<PackedLinear>(
-            prepare_linear(ctx, w2.data(), b2.data(), s.D, K2, cpu));
+        auto residual_layer =
+            std::make_shared<PackedLinear>(prepare_linear(ctx, w2.data(), b2.data(), s.D, K2, cpu));
         auto bufs = upload_all(ctx, {&x0, &r0, &z});
-        bufs->push_back(ctx.alloc(M * D * sizeof(float)));                       // 3: S
+        bufs->push_back(ctx.alloc(M * D * sizeof(float)));                        // 3: S
         bufs->push_back(ctx.alloc(gemm_stats_floats(s.M, s.D) * sizeof(float)));  // 4: stats
-        bufs->push_back(ctx.alloc(M * s.N1 * sizeof(float)));                    // 5: Y1
-        bufs->push_back(ctx.alloc(M * D * sizeof(float)));                       // 6: Y2
-        bufs->push_back(pad_to_panels(ctx, gamma));                              // 7
-        bufs->push_back(pad_to_panels(ctx, beta));                               // 8
+        bufs->push_back(ctx.alloc(M * s.N1 * sizeof(float)));                     // 5: Y1
+        bufs->push_back(ctx.alloc(M * D * sizeof(float)));                        // 6: Y2
+        bufs->push_back(pad_to_panels(ctx, gamma));                               // 7
+        bufs->push_back(pad_to_panels(ctx, beta));                                // 8
 
         PreparedCase p;
         p.run = [&ctx, bufs, producer, after_ln, residual_layer, s] {
