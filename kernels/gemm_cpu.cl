@@ -1,5 +1,5 @@
 // GEMM for CPU devices: Y = act(X·Wᵀ + b) (+ R), register-blocked, no local memory.
-// @requires gemm_act.cl
+// @requires gemm_act.cl vec16.cl
 //
 // W is packed once at load into panels of GEMM_PW = 16·GEMM_NV output columns,
 // [ceil(N/GEMM_PW)][K][GEMM_PW] with zero columns past N, so one k step of a panel is GEMM_NV
@@ -46,15 +46,8 @@
 //     y = (S·W'ᵀ − μ·c)/σ + b'   (x_stats, fold_c; the layer's bias holds b')
 //   residual side, R = LN(S) = (S − μ)/σ·γ + β from S's raw rows (r_stats, r_gamma, r_beta).
 // So LN(S) is never written: no LayerNorm launch and no pass over the rows. The X side's
-// subtraction of μ·c loses digits as |μ|/σ grows (2e-6 relative against a float64 reference
+// subtraction of μ·c loses digits as |μ|/σ grows (2.3e-6 relative against a float64 reference
 // at |μ| ≈ 2σ in the op harness, against ~1e-6 for the unfolded path).
-
-inline float gemm_hsum8(float8 v) {
-  const float4 t = v.lo + v.hi;
-  return (t.x + t.y) + (t.z + t.w);
-}
-
-inline float gemm_hsum16(float16 v) { return gemm_hsum8(v.lo + v.hi); }
 
 // (μ, 1/σ) of a row of `len` values from its per-panel partials; in vectors when the row is
 // eight whole panels (d_model = 512), the combination every item repeats for its rows.
@@ -64,9 +57,9 @@ float2 gemm_ln_stats(__global const float* stats, const int row, const int len, 
   if (len == 8 * GEMM_PW) {
     const float16 pm = vload16(0, s);  // (mean, M2) of each panel
     const float8 means = pm.even;
-    const float mean = gemm_hsum8(means) * 0.125f;
+    const float mean = vec8_hsum(means) * 0.125f;
     const float8 d = means - mean;
-    const float m2 = fma((float)GEMM_PW, gemm_hsum8(d * d), gemm_hsum8(pm.odd));
+    const float m2 = fma((float)GEMM_PW, vec8_hsum(d * d), vec8_hsum(pm.odd));
     return (float2)(mean, 1.0f / sqrt(m2 / (float)len + eps));
   }
   float total = 0.0f;
@@ -79,7 +72,6 @@ float2 gemm_ln_stats(__global const float* stats, const int row, const int len, 
   }
   return (float2)(mean, 1.0f / sqrt(m2 / (float)len + eps));
 }
-
 
 // One finished row segment [n0, n0 + GEMM_PW) of `row`, or its part below N: the X-side
 // LayerNorm (x_ln = (μ, 1/σ) of the row's X, when fold_c), bias, activation, the residual (its
@@ -106,14 +98,7 @@ void gemm_cpu_store_row(float16* acc, const int row, const int n0, const int N,
   if (r) {
 #pragma unroll
     for (int j = 0; j < GEMM_NV; ++j) {
-      float16 rv;
-      if (full) {
-        rv = vload16(j, r);
-      } else {
-        float rt[16];
-        for (int q = 0; q < 16; ++q) rt[q] = 16 * j + q < n_valid ? r[16 * j + q] : 0.0f;
-        rv = vload16(0, rt);
-      }
+      float16 rv = vec16_load(r + 16 * j, n_valid - 16 * j);
       if (r_gamma)
         rv = fma((rv - r_ln.x) * r_ln.y, vload16(j, r_gamma + n0), vload16(j, r_beta + n0));
       v[j] += rv;
@@ -126,13 +111,13 @@ void gemm_cpu_store_row(float16* acc, const int row, const int n0, const int N,
       float16 sum = 0.0f, sq = 0.0f;
 #pragma unroll
       for (int j = 0; j < GEMM_NV; ++j) sum += v[j];
-      mean = gemm_hsum16(sum) / (float)GEMM_PW;
+      mean = vec16_hsum(sum) / (float)GEMM_PW;
 #pragma unroll
       for (int j = 0; j < GEMM_NV; ++j) {
         const float16 d = v[j] - mean;
         sq = fma(d, d, sq);
       }
-      m2 = gemm_hsum16(sq);
+      m2 = vec16_hsum(sq);
     } else {
 #pragma unroll
       for (int j = 0; j < GEMM_NV; ++j) vstore16(v[j], j, t);

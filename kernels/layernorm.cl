@@ -1,3 +1,4 @@
+// @requires vec16.cl
 // LayerNorm over the last dimension (torch.nn.LayerNorm: biased variance, eps inside the root),
 // optionally of a residual sum (the post-LN encoder layer: out = LN(x + r)).
 //
@@ -7,11 +8,6 @@
 // memory and barriers are slow on PoCL; layernorm_group below is the work-group variant for
 // GPUs, and the tuner (host/ops/variant_tuning.h) picks between the two by measurement.
 
-inline float ln_hsum16(float16 v) {
-  const float8 t = v.lo + v.hi;
-  const float4 s = t.lo + t.hi;
-  return (s.x + s.y) + (s.z + s.w);
-}
 
 // add != 0: out = LN(x + r); the sum goes to `out` first (out may alias x, not r).
 // add == 0: out = LN(x); r is not read (out may alias x).
@@ -45,7 +41,7 @@ __kernel void layernorm_rows(const int rows, const int D, const float eps, const
     for (int c = D16; c < D; ++c) tail += xr[c];
   }
   __global const float* s = add ? (__global const float*)o : xr;
-  const float mean = (ln_hsum16(acc) + tail) / (float)D;
+  const float mean = (vec16_hsum(acc) + tail) / (float)D;
 
   float16 sq = 0.0f;
   float sq_tail = 0.0f;
@@ -57,7 +53,7 @@ __kernel void layernorm_rows(const int rows, const int D, const float eps, const
     const float d = s[c] - mean;
     sq_tail = fma(d, d, sq_tail);
   }
-  const float inv = 1.0f / sqrt((ln_hsum16(sq) + sq_tail) / (float)D + eps);
+  const float inv = 1.0f / sqrt((vec16_hsum(sq) + sq_tail) / (float)D + eps);
 
   for (int c = 0; c < D16; c += 16)
     vstore16(fma((vload16(0, s + c) - mean) * inv, vload16(0, gamma + c), vload16(0, beta + c)), 0,

@@ -31,3 +31,13 @@ inline __attribute__((always_inline)) float16 vec16_iota(int base) {
   return (float16)((float)base) +
          (float16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
 }
+
+// Horizontal sums, pairwise. They keep .lo/.hi halves: unoptimised (as on Oclgrind) those are
+// shufflevectors with an undefined operand, which its uninitialized-value check takes in
+// (docs/oclgrind.md), but spelled as components they measured slower in layernorm_rows.
+inline float vec8_hsum(float8 v) {
+  const float4 t = v.lo + v.hi;
+  return (t.x + t.y) + (t.z + t.w);
+}
+
+inline float vec16_hsum(float16 v) { return vec8_hsum(v.lo + v.hi); }
