@@ -2,6 +2,7 @@
 // straight from the QKV projection (torch MultiheadAttention in_proj order): row t of window b
 // holds [Q | K | V], D = heads·hd columns each, head h at columns h·hd … (h+1)·hd of each.
 // Writes out[b·L + t, h·hd + d], ready for the out-projection.
+// @requires vec16.cl
 //
 // Shaped for CPUs (explicit float16, no local memory). One work-item takes ATT_QB = 16·ATT_QV
 // queries of one (window, head) and walks the keys in chunks of ATT_CHUNK with an online
@@ -10,7 +11,8 @@
 //   1. scores S = Q·Kᵀ for the whole chunk into private memory, queries in vector lanes: a
 //      register tile of ATT_KB keys × ATT_QB queries, K values broadcast from memory, Qᵀ
 //      (pre-scaled by log2(e)/√hd, so exponentials are exp2) from a private copy;
-//   2. the softmax update, lane-wise: chunk max, weights P = 2^(S − m), sums;
+//   2. the softmax update, lane-wise (the chunk's max taken in step 1): weights
+//      P = 2^(S − m), sums;
 //   3. O += P·V as a register tile of ATT_PQ queries × 32 head dims over the chunk's keys, from
 //      a contiguous private copy of the chunk's V tile, P broadcast; O stays in private memory.
 // Both products are long register-blocked loops like gemm_cpu.cl's (measured on PoCL: P·V at
@@ -60,6 +62,35 @@ float16 att_exp2(float16 x) {
   return p * as_float16((e + 127) << 23);
 }
 
+// Transposes 16 rows of 16 floats in registers: r[i][c] becomes r[c][i]. Four rounds swap the
+// off-diagonal B × B blocks of every 2B × 2B block (B = 8, 4, 2, 1), one two-source shuffle per
+// row each: 64 shuffles for a 16 × 16 block of Q, which a scalar copy into the transposed
+// layout did as 256 scattered stores (PoCL vectorised it into scatters, ~10 % of the kernel).
+#define ATT_LIST(...) __VA_ARGS__
+#ifdef __clang__
+#define ATT_SHUFFLE2(a, b, mask) __builtin_shufflevector(a, b, ATT_LIST mask)
+#else
+#define ATT_SHUFFLE2(a, b, mask) shuffle2(a, b, (uint16)(ATT_LIST mask))
+#endif
+#define ATT_SWAP_BLOCKS(B, LO, HI)                 \
+  _Pragma("unroll") for (int i = 0; i < 16; ++i) { \
+    if (i & B) continue;                           \
+    const float16 a = r[i], b = r[i + B];          \
+    r[i] = ATT_SHUFFLE2(a, b, LO);                 \
+    r[i + B] = ATT_SHUFFLE2(a, b, HI);             \
+  }
+
+inline __attribute__((always_inline)) void att_transpose16(float16* r) {
+  ATT_SWAP_BLOCKS(8, (0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23),
+                  (8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31))
+  ATT_SWAP_BLOCKS(4, (0, 1, 2, 3, 16, 17, 18, 19, 8, 9, 10, 11, 24, 25, 26, 27),
+                  (4, 5, 6, 7, 20, 21, 22, 23, 12, 13, 14, 15, 28, 29, 30, 31))
+  ATT_SWAP_BLOCKS(2, (0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, 12, 13, 28, 29),
+                  (2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, 27, 14, 15, 30, 31))
+  ATT_SWAP_BLOCKS(1, (0, 16, 2, 18, 4, 20, 6, 22, 8, 24, 10, 26, 12, 28, 14, 30),
+                  (1, 17, 3, 19, 5, 21, 7, 23, 9, 25, 11, 27, 13, 29, 15, 31))
+}
+
 // O[q][d0 … d0 + 16·NV) of queries pq … pq + ATT_PQ: rescale by alpha, add Σ_j P[j][q]·V[j][d]
 // with V[j][d0 …] from the tile copy vt.
 #define ATT_PV_TILE(NV)                                                                      \
@@ -103,9 +134,22 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
   float* q_lanes = (float*)qT;
   float* o_lanes = (float*)o;
   float* alpha_l = (float*)alpha16;
+  // Qᵀ, scaled: whole 16 × 16 blocks transposed in registers, the dims past the last whole 16
+  // one by one.
+  const int hd16 = hd & ~15;
+  for (int v = 0; v < ATT_QV; ++v)
+    for (int d0 = 0; d0 < hd16; d0 += 16) {
+      float16 r[16];
+#pragma unroll
+      for (int i = 0; i < 16; ++i)
+        r[i] = vload16(0, base + (size_t)min(q0 + 16 * v + i, L - 1) * ld_qkv + d0) * q_scale;
+      att_transpose16(r);
+#pragma unroll
+      for (int c = 0; c < 16; ++c) qT[(d0 + c) * ATT_QV + v] = r[c];
+    }
   for (int i = 0; i < ATT_QB; ++i) {
     const __global float* q = base + (size_t)min(q0 + i, L - 1) * ld_qkv;
-    for (int d = 0; d < hd; ++d) q_lanes[d * ATT_QB + i] = q[d] * q_scale;
+    for (int d = hd16; d < hd; ++d) q_lanes[d * ATT_QB + i] = q[d] * q_scale;
   }
   for (int i = 0; i < ATT_QB * ATT_ROW16; ++i) o[i] = 0.0f;
 
@@ -118,7 +162,11 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
 
   for (int c0 = 0; c0 < L; c0 += ATT_CHUNK) {
     const int n = min(ATT_CHUNK, L - c0);  // keys in this chunk
-    // 1. Scores of the chunk.
+    // 1. Scores of the chunk, and their running max per query (a clamped key repeats the
+    //    chunk's last key, so its score changes no max).
+    float16 cmax[ATT_QV];
+#pragma unroll
+    for (int v = 0; v < ATT_QV; ++v) cmax[v] = m[v];
     for (int jb = 0; jb < n; jb += ATT_KB) {
       const __global float* kr[ATT_KB];
 #pragma unroll
@@ -146,6 +194,7 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
         for (int v = 0; v < ATT_QV; ++v) {
           w[(2 * v) * ATT_CHUNK + jb + j] = acc[j][v].lo;
           w[(2 * v + 1) * ATT_CHUNK + jb + j] = acc[j][v].hi;
+          cmax[v] = fmax(cmax[v], acc[j][v]);
         }
     }
     // 2. Online softmax update, lane-wise.
@@ -153,8 +202,7 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
     for (int v = 0; v < ATT_QV; ++v) {
       float8* lo = w + (2 * v) * ATT_CHUNK;
       float8* hi = w + (2 * v + 1) * ATT_CHUNK;
-      float16 mx = m[v];
-      for (int j = 0; j < n; ++j) mx = fmax(mx, (float16)(lo[j], hi[j]));
+      const float16 mx = cmax[v];
       const float16 alpha = att_exp2(fmax(m[v] - mx, ATT_EXP2_FLOOR));
       m[v] = mx;
       float16 sum = 0.0f;
@@ -204,7 +252,7 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
     __global float* dst = out + out_off + (size_t)(b * L + q0 + i) * ld_out + h * hd;
     const float r = alpha_l[i];
     int d = 0;
-    for (; d + 16 <= hd; d += 16) vstore16(o[i * ATT_ROW16 + d / 16] * r, 0, dst + d);
+    for (; d + 16 <= hd; d += 16) vec16_put(o[i * ATT_ROW16 + d / 16] * r, dst + d);
     for (; d < hd; ++d) dst[d] = o_lanes[i * ATT_HD_MAX + d] * r;
   }
 }

@@ -133,7 +133,7 @@ void gemm_cpu_store_row(float16* acc, const int row, const int n0, const int N,
   }
   if (full) {
 #pragma unroll
-    for (int j = 0; j < GEMM_NV; ++j) vstore16(v[j], j, y);
+    for (int j = 0; j < GEMM_NV; ++j) vec16_put(v[j], y + 16 * j);
     return;
   }
 #pragma unroll

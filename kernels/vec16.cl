@@ -7,18 +7,31 @@
 // scatter (measured 3–4× slower than a copy of the same bytes). With one float16 per
 // work-item the base is loaded once and the accesses are plain vector loads and stores.
 
-// The first n ≤ 16 floats at p (the rest zero), or all 16 with one vload16 when n ≥ 16.
+// A float16 at any float's alignment: loads and stores through it are one unaligned vector
+// move, where PoCL 3.1 splits a vstore16 on a float pointer into three partial stores (the
+// cpu GEMM's epilogue measured ~7 % of its time, mostly in those stores).
+typedef float16 __attribute__((aligned(4))) float16_any;
+
+inline __attribute__((always_inline)) float16 vec16_get(__global const float* p) {
+  return *(__global const float16_any*)p;
+}
+
+inline __attribute__((always_inline)) void vec16_put(float16 v, __global float* p) {
+  *(__global float16_any*)p = v;
+}
+
+// The first n ≤ 16 floats at p (the rest zero), or all 16 with one vector load when n ≥ 16.
 inline __attribute__((always_inline)) float16 vec16_load(__global const float* p, int n) {
-  if (n >= 16) return vload16(0, p);
+  if (n >= 16) return vec16_get(p);
   float a[16];
   for (int k = 0; k < 16; ++k) a[k] = k < n ? p[k] : 0.0f;
   return vload16(0, a);
 }
 
-// Stores the first n lanes of v at p (all 16 with one vstore16 when n ≥ 16).
+// Stores the first n lanes of v at p (all 16 with one vector store when n ≥ 16).
 inline __attribute__((always_inline)) void vec16_store(float16 v, __global float* p, int n) {
   if (n >= 16) {
-    vstore16(v, 0, p);
+    vec16_put(v, p);
     return;
   }
   float a[16];

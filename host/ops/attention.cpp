@@ -13,7 +13,7 @@ namespace {
 
 constexpr int kQueryVectors = 2;                        // ATT_QV of kernels/attention.cl
 constexpr int kQueriesPerItem = 16 * kQueryVectors;     // its ATT_QB
-constexpr const char* kTuningVersion = "attention.v1";  // bump when a kernel changes
+constexpr const char* kTuningVersion = "attention.v2";  // bump when a kernel changes
 
 // Keys per local tile of attention_group: K and V tiles of 8 KB each at any head dim ≤ 64
 // (32 keys), 16 keys at 128; halved until they fit the device's local memory.

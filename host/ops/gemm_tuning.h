@@ -8,9 +8,9 @@
 namespace sigcl::ops::detail {
 
 // Bump when a kernel changes enough to invalidate earlier decisions.
-constexpr const char* kGemmTuningVersion = "gemm.v3";
+constexpr const char* kGemmTuningVersion = "gemm.v4";
 
-// The cache key of one shape class, e.g. "gemm.v3 n=1536 k=512 m>512".
+// The cache key of one shape class, e.g. "gemm.v4 n=1536 k=512 m>512".
 std::string gemm_tuning_key(int N, int K, int bucket);
 
 // `layer` holds every layout. Sets its variant and tiled geometry per bucket, measuring cache
