@@ -49,6 +49,11 @@ set_tests_properties(reproduce_smoke PROPERTIES
 target_link_libraries(sigcl_tests PRIVATE sigcl_render)
 target_include_directories(sigcl_tests SYSTEM PRIVATE ${SIGCL_TINYGLTF_INCLUDE})
 add_subdirectory(render)
+# kernels/erf.cl's coefficients are tools/fit_erf.py's, and its error bound holds.
+add_test(NAME erf_coefficients
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/fit_erf.py
+                 --check ${CMAKE_SOURCE_DIR}/kernels/erf.cl)
+set_tests_properties(erf_coefficients PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 # tools/train.py on the synthetic set of tools/training/make_synthetic.py, one entry per case.
 foreach(case loss finetune resume bad-data)
   add_test(NAME training.${case}
