@@ -5,8 +5,11 @@
 namespace sigcl::ops {
 namespace {
 
-constexpr int kTimesPerItem = 4;      // CONV_T in conv1d.cl
-constexpr int kChannelsPerItem = 16;  // float16 accumulators
+constexpr int kTimesPerItem = 6;  // CONV_T in conv1d.cl
+
+// CONV_NV, float16 vectors of output channels per item: four (24 accumulators with CONV_T)
+// where the layer has the channels, fewer than its padding would waste otherwise.
+int channel_vectors(int out_channels) { return out_channels > 32 ? 4 : out_channels > 16 ? 2 : 1; }
 
 }  // namespace
 
@@ -45,17 +48,19 @@ void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight, con
   // Pack the weights tap-major with padded channels (a few hundred KiB at most, once per
   // layer and generation). The scratch buffer may be released right after the launches: OpenCL
   // keeps it alive until the enqueued kernels that use it have finished.
-  const std::size_t c_items = (s.out_channels + kChannelsPerItem - 1) / kChannelsPerItem;
-  const int cout16 = int(c_items) * kChannelsPerItem;
+  const int nv = channel_vectors(s.out_channels);
+  const int item_channels = 16 * nv;
+  const std::size_t c_items = (s.out_channels + item_channels - 1) / item_channels;
+  const int cout_padded = int(c_items) * item_channels;
   const int taps = s.in_channels * s.kernel;
-  cl::Buffer packed = ctx.alloc((std::size_t(taps) + 1) * cout16 * sizeof(float));
+  cl::Buffer packed = ctx.alloc((std::size_t(taps) + 1) * cout_padded * sizeof(float));
   cl::Kernel& pack = ctx.cached_kernel("conv1d.cl", "conv1d_pack");
-  pack.args(s.out_channels, s.in_channels, s.kernel, cout16, weight, bias, packed);
-  // A fixed local size (16 divides cout16): one PoCL compile serves every layer.
-  ctx.launch(pack, cl::Range(cout16, std::size_t(taps) + 1), cl::Range(16, 1));
-  cl::Kernel& k = ctx.cached_kernel("conv1d.cl", "conv1d_block");
+  pack.args(s.out_channels, s.in_channels, s.kernel, cout_padded, weight, bias, packed);
+  // A fixed local size (16 divides cout_padded): one PoCL compile serves every layer.
+  ctx.launch(pack, cl::Range(cout_padded, std::size_t(taps) + 1), cl::Range(16, 1));
+  cl::Kernel& k = ctx.cached_kernel("conv1d.cl", "conv1d_block", "-DCONV_NV=" + std::to_string(nv));
   k.args(s.in_channels, s.in_length, s.out_channels, s.kernel, s.stride, s.padding, Lout,
-         silu ? 1 : 0, time_major ? 1 : 0, out_offset, out_ld, cout16, x, packed, y);
+         silu ? 1 : 0, time_major ? 1 : 0, out_offset, out_ld, cout_padded, x, packed, y);
   const std::size_t t_items = (Lout + kTimesPerItem - 1) / kTimesPerItem;
   // Each item is a register block with loops inside, which PoCL does not vectorise across
   // items: small groups just batch items into one task.
