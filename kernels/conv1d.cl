@@ -1,6 +1,7 @@
 // 1-D convolution with bias and optional fused SiLU: the audio encoder's Conv1d stack over the raw
 // waveform (docs/design.md#denoiser, step 2). torch semantics: zero padding, any kernel, stride,
 // channels.
+// @requires vec16.cl
 //
 // x [B, Cin, Lin] channels-first; w [Cout, Cin, K] (torch); bias [Cout]. The host first packs
 // w and bias (conv1d_pack) into wp [Cin·K + 1, CoutP] — tap-major, the output channels
@@ -17,7 +18,7 @@
 #define CONV_T 6
 #endif
 #ifndef CONV_NV
-#define CONV_NV 4  // the host takes fewer for layers of under 64 channels
+#define CONV_NV 4  // the host takes fewer for layers of 32 channels or less
 #endif
 #define CONV_CW (16 * CONV_NV)
 
@@ -77,16 +78,12 @@ __kernel void conv1d_block(const int Cin, const int Lin, const int Cout, const i
       float16 v = acc[j][u];
       if (silu) v = v / (1.0f + exp(-v));
       const int t = t0 + j;
-      if (time_major && c0 + 16 <= Cout) {
-        vstore16(v, 0, y + out_offset + ((size_t)b * Lout + t) * out_ld + c0);
+      if (time_major) {
+        vec16_store(v, y + out_offset + ((size_t)b * Lout + t) * out_ld + c0, Cout - c0);
         continue;
       }
       float vs[16];
       vstore16(v, 0, vs);
-      for (int i = 0; i < 16 && c0 + i < Cout; ++i) {
-        const size_t o = time_major ? out_offset + ((size_t)b * Lout + t) * out_ld + c0 + i
-                                    : ((size_t)b * Cout + c0 + i) * Lout + t;
-        y[o] = vs[i];
-      }
+      for (int i = 0; i < 16 && c0 + i < Cout; ++i) y[((size_t)b * Cout + c0 + i) * Lout + t] = vs[i];
     }
 }
