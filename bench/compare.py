@@ -6,8 +6,10 @@
                 [--baseline OTHER/sigcl] [--threads N] [--json out.json]
 
 Every peer generates the same utterance shape (B Double-Take windows, no tags) with the same
-DDIM steps, and the peers' runs are interleaved (one run of each in turn, the order rotating),
-so a change in the machine's load hits them alike. Each peer is timed at the --fit-steps first,
+DDIM steps, and the peers' runs are interleaved (one run of each in turn), so a change in the
+machine's load hits them alike. The order changes from round to round as a balanced Latin square:
+over a full cycle each peer runs in every position and right after every other peer equally
+often, so no peer always inherits the same neighbour's caches or spinning threads. Each peer is timed at the --fit-steps first,
 which gives t(K) = fixed + K · per_step by least squares; a requested K is then measured
 directly for the peers whose fit predicts at most --max-direct-seconds per run, the others get
 their FPS at K from the fit (marked * in the table). Where a peer has both, the table shows its
@@ -109,15 +111,32 @@ def start_peer(args, name):
     return peer
 
 
+def round_order(names, rnd):
+    """The order of round `rnd`: row rnd of a Williams design. For n peers the first row is
+    0, 1, n-1, 2, n-2, ... and row r adds r (mod n); with n even the n rows put every ordered
+    pair of neighbours exactly once, with n odd the rows and their reverses (2n rounds) do so
+    twice. A plain rotation keeps each peer's predecessor fixed."""
+    n = len(names)
+    first, lo, hi = [0], 1, n - 1
+    while lo <= hi:
+        first.append(lo)
+        if lo != hi:
+            first.append(hi)
+        lo, hi = lo + 1, hi - 1
+    cycle = n if n % 2 == 0 else 2 * n
+    r = rnd % cycle
+    row = [names[(i + r) % n] for i in first]
+    return row[::-1] if r >= n else row
+
+
 def interleaved(peers, names, steps, repeats, budget, log, load_log):
     """seconds[name] of `repeats` runs at `steps` (fewer when a round would not fit in
-    `budget`), one run of each peer per round, the order rotating from round to round."""
+    `budget`), one run of each peer per round in round_order."""
     seconds = {n: [] for n in names}
     load_before = load_average()
     want, rnd = repeats, 0
     while rnd < want:
-        order = names[rnd % len(names):] + names[:rnd % len(names)]
-        for n in order:
+        for n in round_order(names, rnd):
             time.sleep(SETTLE_SECONDS)
             seconds[n].append(peers[n].run(steps))
         if rnd == 0:

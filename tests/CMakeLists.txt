@@ -54,6 +54,11 @@ add_test(NAME erf_coefficients
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/fit_erf.py
                  --check ${CMAKE_SOURCE_DIR}/kernels/erf.cl)
 set_tests_properties(erf_coefficients PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+# bench/compare's round order is balanced: every peer in every position, after every other peer.
+add_test(NAME compare_round_order
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                 ${CMAKE_SOURCE_DIR}/bench/tests/test_round_order.py)
+set_tests_properties(compare_round_order PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 # tools/train.py on the synthetic set of tools/training/make_synthetic.py, one entry per case.
 foreach(case loss finetune resume bad-data)
   add_test(NAME training.${case}
