@@ -2,6 +2,8 @@
 // One TEST_CASE per op so ctest reports and parallelises them by name.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "host/ops_harness/harness.h"
 #include "tests/support.h"
 
@@ -44,4 +46,18 @@ TEST_CASE("the ops CLI runs the table and refuses unknown ops", "[ops][cli]") {
   r = test::run_cli("ops perf --op denormalize --json --min-seconds 0.01");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.output, Catch::Contains("\"peak_gflops\"") && Catch::Contains("\"seconds\""));
+}
+
+TEST_CASE("the launch-cost probe times launches that do their stated work", "[ops]") {
+  cl::Context& ctx = test::context();
+  const ops::LaunchCost c = ops::measure_launch_cost(ctx, ops::measure_peak(ctx));
+  REQUIRE(ctx.device().is_cpu());  // the test device is PoCL's CPU device
+  CHECK(c.units == int(ctx.device().compute_units));
+  CHECK(c.work_seconds > 25e-6);
+  CHECK(c.work_seconds < 100e-6);
+  // A launch cannot finish well before its work-items have run (the FMA chains are kept live).
+  CHECK(std::isfinite(c.one_item_seconds));
+  CHECK(std::isfinite(c.all_units_seconds));
+  CHECK(c.one_item_seconds > 0.5 * c.work_seconds);
+  CHECK(c.all_units_seconds > 0.5 * c.work_seconds);
 }

@@ -76,9 +76,17 @@ void run_perf(const OpsOptions& o) {
   cl::Context ctx(cl::select_device(o.device));
   const ops::Peak peak = ops::measure_peak(ctx);
   nlohmann::json records = nlohmann::json::array();
-  if (!o.json)
+  const ops::LaunchCost launch = ops::measure_launch_cost(ctx, peak);
+  if (!o.json) {
     std::printf("device: %s\npeak: %.1f GFLOP/s (fp32 FMA), %.1f GB/s (copy)\n",
                 ctx.device().name.c_str(), peak.gflops, peak.gbps);
+    if (launch.units > 0)
+      std::printf(
+          "launch: %.1f us per launch of 1 work-item, %.1f us of %d (one per compute unit), "
+          "each %.1f us of FMA, queue full\n",
+          launch.one_item_seconds * 1e6, launch.all_units_seconds * 1e6, launch.units,
+          launch.work_seconds * 1e6);
+  }
   for (const auto& c : cases) {
     if (!c.perf) continue;
     const auto run = c.perf(ctx);
@@ -102,6 +110,8 @@ void run_perf(const OpsOptions& o) {
                           {"gbps", gbps},
                           {"peak_gflops", peak.gflops},
                           {"peak_gbps", peak.gbps},
+                          {"launch_one_item_seconds", launch.one_item_seconds},
+                          {"launch_all_units_seconds", launch.all_units_seconds},
                           {"fraction_of_peak", fraction}};
       if (memory_bound) {
         r["same_bytes_copy_seconds"] = copy_s;

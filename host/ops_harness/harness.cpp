@@ -109,4 +109,30 @@ Peak measure_peak(cl::Context& ctx) {
   return peak;
 }
 
+LaunchCost measure_launch_cost(cl::Context& ctx, const Peak& peak, double work_seconds) {
+  constexpr int kLaunches = 200;
+  constexpr double kFlopsPerIteration = 8 * 16 * 2;  // peak_fma's chains
+  LaunchCost cost;
+  // A GPU's work-item is a lane, not a compute unit's worth of FMA: the probe is for CPUs.
+  if (!ctx.device().is_cpu()) return cost;
+  cost.units = int(std::max<std::uint32_t>(1, ctx.device().compute_units));
+  const double unit_flops = peak.gflops * 1e9 / cost.units;
+  const int iterations = std::max(1, int(work_seconds * unit_flops / kFlopsPerIteration));
+  cost.work_seconds = iterations * kFlopsPerIteration / unit_flops;
+  cl::Buffer out = ctx.alloc(std::size_t(cost.units) * sizeof(float));
+  cl::Kernel& k = ctx.cached_kernel("peak.cl", "peak_fma");
+  auto per_launch = [&](std::size_t items) {
+    auto run = [&] {
+      for (int i = 0; i < kLaunches; ++i) {
+        k.args(iterations, 0.999f, out);
+        ctx.launch(k, cl::Range(items), cl::Range(1));
+      }
+    };
+    return time_runs(ctx, run, 0.1, 5).median_seconds / kLaunches;
+  };
+  cost.one_item_seconds = per_launch(1);
+  cost.all_units_seconds = per_launch(std::size_t(cost.units));
+  return cost;
+}
+
 }  // namespace sigcl::ops

@@ -60,6 +60,20 @@ struct Peak {
 };
 Peak measure_peak(cl::Context& ctx);
 
+// What a launch costs beyond its work, with the queue kept full (clpeak's launch latency, per
+// compute unit): back-to-back launches of the FMA probe, each work-item about `work_seconds` of
+// one compute unit's peak, first with one work-item, then with one per compute unit. Ideally the
+// two take the same time per launch; on PoCL's CPU device the second is longer by the time its
+// other worker threads, asleep between kernels, take to join each launch. CPU devices only
+// (elsewhere all fields stay 0).
+struct LaunchCost {
+  int units = 0;                 // compute units (work-items of the second figure)
+  double work_seconds = 0;       // the work of one work-item, from the peak
+  double one_item_seconds = 0;   // per launch, one work-item
+  double all_units_seconds = 0;  // per launch, one work-item per compute unit
+};
+LaunchCost measure_launch_cost(cl::Context& ctx, const Peak& peak, double work_seconds = 50e-6);
+
 // Median seconds of the peak copy kernel moving `bytes` in total (bytes/2 read, bytes/2
 // written): what a memory-bound op's own footprint gets from caches and DRAM at that moment.
 // On a shared machine it is the steadier yardstick, timed next to the op.
