@@ -9,11 +9,11 @@ Every peer generates the same utterance shape (B Double-Take windows, no tags) w
 DDIM steps, and the peers' runs are interleaved (one run of each in turn), so a change in the
 machine's load hits them alike. The order changes from round to round as a balanced Latin square:
 over a full cycle each peer runs in every position and right after every other peer equally
-often, so no peer always inherits the same neighbour's caches or spinning threads. Each peer is timed at the --fit-steps first,
-which gives t(K) = fixed + K · per_step by least squares; a requested K is then measured
-directly for the peers whose fit predicts at most --max-direct-seconds per run, the others get
-their FPS at K from the fit (marked * in the table). Where a peer has both, the table shows its
-fit against the direct measurement.
+often, so no peer always inherits the same neighbour's caches or spinning threads. Each peer is
+timed at the --fit-steps first, which gives t(K) = fixed + K · per_step by least squares; a
+requested K is then measured directly for the peers whose fit predicts at most
+--max-direct-seconds per run, the others get their FPS at K from the fit (marked * in the
+table). Where a peer has both, the table shows its fit against the direct measurement.
 
 --baseline adds a second sigcl binary (a build of an earlier commit) as the peer
 "sigcl-baseline", interleaved like the others, so a before/after ratio is taken in one run. The
@@ -109,6 +109,15 @@ def start_peer(args, name):
     peer = Peer(name, cmd)
     peer.settings = peer.hello["settings"]
     return peer
+
+
+def peer_names(ap, text):
+    """The peers of a --peers list, or the parser's error naming an unknown one."""
+    names = [p.strip() for p in text.split(",") if p.strip()]
+    for p in names:
+        if p not in ("sigcl",) + PYTHON_PEERS:
+            ap.error(f"--peers: unknown peer {p!r} (sigcl, onnxruntime, pytorch)")
+    return names
 
 
 def round_order(names, rnd):
@@ -223,10 +232,7 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=os.cpu_count(), help="Python peers' threads (default: cores)")
     ap.add_argument("--json", help="write the results here")
     args = ap.parse_args(argv)
-    names = [p.strip() for p in args.peers.split(",") if p.strip()]
-    for p in names:
-        if p not in ("sigcl",) + PYTHON_PEERS:
-            ap.error(f"--peers: unknown peer {p!r} (sigcl, onnxruntime, pytorch)")
+    names = peer_names(ap, args.peers)
     if args.baseline:
         if not os.access(args.baseline, os.X_OK):
             ap.error(f"--baseline {args.baseline} is not an executable")

@@ -32,10 +32,7 @@ def main():
     ap.add_argument("--threads", type=int, default=os.cpu_count())
     args = ap.parse_args()
     args.device, args.baseline = None, None
-    names = [n for n in args.peers.split(",") if n]
-    unknown = [n for n in names if n not in ("sigcl",) + compare.PYTHON_PEERS]
-    if unknown:
-        raise SystemExit(f"idle_cost: unknown peer(s) {', '.join(unknown)}")
+    names = compare.peer_names(ap, args.peers)
     peers = {n: compare.start_peer(args, n) for n in names}
     try:
         for n in names:

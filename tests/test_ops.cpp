@@ -50,8 +50,8 @@ TEST_CASE("the ops CLI runs the table and refuses unknown ops", "[ops][cli]") {
 
 TEST_CASE("the launch-cost probe times launches that do their stated work", "[ops]") {
   cl::Context& ctx = test::context();
-  const ops::LaunchCost c = ops::measure_launch_cost(ctx, ops::measure_peak(ctx));
   REQUIRE(ctx.device().is_cpu());  // the test device is PoCL's CPU device
+  const ops::LaunchCost c = ops::measure_launch_cost(ctx, ops::measure_peak(ctx));
   CHECK(c.units == int(ctx.device().compute_units));
   CHECK(c.work_seconds > 25e-6);
   CHECK(c.work_seconds < 100e-6);
