@@ -19,11 +19,14 @@
 // ~70% of the FMA peak, Q·Kᵀ ~60%). Queries past L are clamped on load and never stored; a
 // chunk's last key block clamps its key rows and its extra scores are never read.
 
+#ifndef ATT_NARROW
+#define ATT_NARROW 0  // 1 where vector registers hold 8 floats (AVX2): tiles a quarter the size
+#endif
 #ifndef ATT_QV
-#define ATT_QV 2  // float16 vectors of queries per work-item
+#define ATT_QV (ATT_NARROW ? 1 : 2)  // float16 vectors of queries per work-item
 #endif
 #ifndef ATT_KB
-#define ATT_KB 12  // keys per score tile: ATT_KB·ATT_QV accumulators
+#define ATT_KB (ATT_NARROW ? 6 : 12)  // keys per score tile: ATT_KB·ATT_QV accumulators
 #endif
 #ifndef ATT_CHUNK
 #define ATT_CHUNK 252  // keys per softmax chunk, a multiple of ATT_KB (one L = 197 window)
@@ -91,27 +94,39 @@ inline __attribute__((always_inline)) void att_transpose16(float16* r) {
                   (1, 17, 3, 19, 5, 21, 7, 23, 9, 25, 11, 27, 13, 29, 15, 31))
 }
 
-// O[q][d0 … d0 + 16·NV) of queries pq … pq + ATT_PQ: rescale by alpha, add Σ_j P[j][q]·V[j][d]
-// with V[j][d0 …] from the tile copy vt.
-#define ATT_PV_TILE(NV)                                                                      \
+// O[q][d0 + 16·U0 … + 16·NV) of queries pq + Q0 … pq + Q0 + QN: rescale by alpha, add
+// Σ_j P[j][q]·V[j][d] with V[j][d0 …] from the tile copy vt (two float16 per key).
+#define ATT_PV_TILE(NV, U0, QN, Q0)                                                          \
   {                                                                                          \
-    float16 acc[ATT_PQ][NV];                                                                 \
-    _Pragma("unroll") for (int i = 0; i < ATT_PQ; ++i)                                       \
+    float16 acc[QN][NV];                                                                     \
+    _Pragma("unroll") for (int i = 0; i < QN; ++i)                                           \
       _Pragma("unroll") for (int u = 0; u < NV; ++u)                                         \
-        acc[i][u] = o[(pq + i) * ATT_ROW16 + d0 / 16 + u] * alpha_l[pq + i];                \
+        acc[i][u] = o[(pq + Q0 + i) * ATT_ROW16 + d0 / 16 + U0 + u] * alpha_l[pq + Q0 + i];  \
     const float* p_tile = (const float*)(w + (pq / ATT_PQ) * ATT_CHUNK);                     \
     for (int j = 0; j < n; ++j) {                                                            \
       float16 val[NV];                                                                       \
-      _Pragma("unroll") for (int u = 0; u < NV; ++u) val[u] = vt[2 * j + u];                 \
-      _Pragma("unroll") for (int i = 0; i < ATT_PQ; ++i) {                                   \
-        const float16 p = (float16)(p_tile[j * ATT_PQ + i]);                                 \
+      _Pragma("unroll") for (int u = 0; u < NV; ++u) val[u] = vt[2 * j + U0 + u];            \
+      _Pragma("unroll") for (int i = 0; i < QN; ++i) {                                       \
+        const float16 p = (float16)(p_tile[j * ATT_PQ + Q0 + i]);                            \
         _Pragma("unroll") for (int u = 0; u < NV; ++u) acc[i][u] = fma(p, val[u], acc[i][u]); \
       }                                                                                      \
     }                                                                                        \
-    _Pragma("unroll") for (int i = 0; i < ATT_PQ; ++i)                                       \
+    _Pragma("unroll") for (int i = 0; i < QN; ++i)                                           \
       _Pragma("unroll") for (int u = 0; u < NV; ++u)                                         \
-        o[(pq + i) * ATT_ROW16 + d0 / 16 + u] = acc[i][u];                                   \
+        o[(pq + Q0 + i) * ATT_ROW16 + d0 / 16 + U0 + u] = acc[i][u];                         \
   }
+
+// The P·V register tiles of one query tile and 32 (ATT_PV_32) or 16 (ATT_PV_16) head dims: one
+// 8 × 32 tile (16 float16 accumulators) where registers hold 16 floats, four 4 × 16 tiles (4
+// each, 8 ymm) where they hold 8 (ATT_NARROW; 16 float16 would spill AVX2's 16 registers).
+#if ATT_NARROW
+#define ATT_PV_32 \
+  { ATT_PV_TILE(1, 0, 4, 0) ATT_PV_TILE(1, 1, 4, 0) ATT_PV_TILE(1, 0, 4, 4) ATT_PV_TILE(1, 1, 4, 4) }
+#define ATT_PV_16 { ATT_PV_TILE(1, 0, 4, 0) ATT_PV_TILE(1, 0, 4, 4) }
+#else
+#define ATT_PV_32 ATT_PV_TILE(2, 0, ATT_PQ, 0)
+#define ATT_PV_16 ATT_PV_TILE(1, 0, ATT_PQ, 0)
+#endif
 
 __kernel void attention(const int L, const int heads, const int hd, const float q_scale,
                         __global const float* qkv, const int qkv_off, const int ld_qkv,
@@ -227,11 +242,11 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
         vt[2 * j] = vload16(0, vbase + (size_t)j * ld_qkv + d0);
         vt[2 * j + 1] = vload16(1, vbase + (size_t)j * ld_qkv + d0);
       }
-      for (int pq = 0; pq < valid; pq += ATT_PQ) ATT_PV_TILE(2)
+      for (int pq = 0; pq < valid; pq += ATT_PQ) ATT_PV_32
     }
     if (d0 + 16 <= hd) {
       for (int j = 0; j < n; ++j) vt[2 * j] = vload16(0, vbase + (size_t)j * ld_qkv + d0);
-      for (int pq = 0; pq < valid; pq += ATT_PQ) ATT_PV_TILE(1)
+      for (int pq = 0; pq < valid; pq += ATT_PQ) ATT_PV_16
       d0 += 16;
     }
     for (; d0 < hd; ++d0)

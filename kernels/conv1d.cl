@@ -15,10 +15,10 @@
 // last layer writes the transposed [B, N, d_audio] layout the model consumes, straight into c).
 
 #ifndef CONV_T
-#define CONV_T 6
+#define CONV_T 6  // the host takes 3 where registers hold 8 floats (host/ops/conv1d.cpp)
 #endif
 #ifndef CONV_NV
-#define CONV_NV 4  // the host takes fewer for layers of 32 channels or less
+#define CONV_NV 4  // the host takes fewer for layers of 32 channels or less, and for AVX2
 #endif
 #define CONV_CW (16 * CONV_NV)
 

@@ -5,22 +5,24 @@
 // [ceil(N/GEMM_PW)][K][GEMM_PW] with zero columns past N, so one k step of a panel is GEMM_NV
 // contiguous float16 loads and a panel streams linearly through the prefetchers. The register
 // tile is GEMM_MR rows × GEMM_PW columns: GEMM_MR·GEMM_NV float16 accumulators, X values
-// broadcast straight from memory, explicit fma. The default 6 × 64 (24 accumulators, 4 W
-// vectors, 6 broadcasts per k step) measured ~10 % faster end to end than 12 × 32 (24
-// accumulators but 12 broadcasts for 2 W vectors) and than 8 × 48 or 4 × 96; the k loop is
-// unrolled by GEMM_KU. The unrolled loops over the private arrays leave no array in memory:
-// LLVM keeps them in registers (checked in PoCL's generated code).
+// broadcast straight from memory, explicit fma. The host sizes it to the vector registers
+// (ops::cpu_panel_width): 6 × 64 where they hold 16 floats (AVX-512: 24 of its 32 registers,
+// 4 W vectors, 6 broadcasts per k step; ~10 % faster end to end than 12 × 32, 8 × 48 or 4 × 96),
+// 6 × 16 where they hold 8 (AVX2: 12 of its 16 ymm registers, the tile MLAS's FMA3 kernel
+// uses; 6 × 64 there needs 48 registers and spills on every FMA, 2.4× slower in the model).
+// The k loop is unrolled by GEMM_KU. The unrolled loops over the private arrays leave no array
+// in memory: LLVM keeps them in registers (checked in PoCL's generated code for both tiles).
 //
 // One work-item owns rows_per_item rows × panels_per_item panels (the host gives it every row
-// and one or two panels): the item's panels (K·256 bytes each, 128 KB at K = 512) stay in L2
-// while all its row blocks pass, each accumulating its full K in registers, and the row block's
-// slice of X (GEMM_MR·K floats) stays in L1 across the panels. So each panel comes from memory
-// once per launch: the earlier split into 96-row × 8-panel items streamed every panel from
-// memory once per row group, and with the weights cold (a model's layers do not fit in L2) that
-// ran the layers ~1.5× slower than a warm-cache benchmark of the same shapes. (Blocking K to
-// keep a panel slice in L1, with partial sums through Y, measured slower.) Rows past M are
-// clamped on load (computed, never stored) and the last panel of an odd N is stored
-// element-wise: callers pad nothing.
+// and one or two panels): the item's panels (K·4·GEMM_PW bytes each, 128 KB at K = 512 and
+// GEMM_PW = 64) stay in L2 while all its row blocks pass, each accumulating its full K in
+// registers, and the row block's slice of X (GEMM_MR·K floats) stays in L1 across the panels.
+// So each panel comes from memory once per launch: the earlier split into 96-row × 8-panel
+// items streamed every panel from memory once per row group, and with the weights cold (a
+// model's layers do not fit in L2) that ran the layers ~1.5× slower than a warm-cache
+// benchmark of the same shapes. (Blocking K to keep a panel slice in L1, with partial sums
+// through Y, measured slower on both tiles.) Rows past M are clamped on load (computed, never
+// stored) and the last panel of an odd N is stored element-wise: callers pad nothing.
 
 #ifndef GEMM_MR
 #define GEMM_MR 6
@@ -49,18 +51,25 @@
 // subtraction of μ·c loses digits as |μ|/σ grows (2.3e-6 relative against a float64 reference
 // at |μ| ≈ 2σ in the op harness, against ~1e-6 for the unfolded path).
 
-// (μ, 1/σ) of a row of `len` values from its per-panel partials; in vectors when the row is
-// eight whole panels (d_model = 512), the combination every item repeats for its rows.
+// (μ, 1/σ) of a row of `len` values from its per-panel partials; eight panels per vector when
+// the row is whole panels in groups of eight (d_model = 512 at either panel width), the
+// combination every item repeats for its rows.
 float2 gemm_ln_stats(__global const float* stats, const int row, const int len, const float eps) {
   const int parts = (len + GEMM_PW - 1) / GEMM_PW;
   const __global float* s = stats + (size_t)row * parts * 2;
-  if (len == 8 * GEMM_PW) {
-    const float16 pm = vload16(0, s);  // (mean, M2) of each panel
-    const float8 means = pm.even;
-    const float mean = vec8_hsum(means) * 0.125f;
-    const float8 d = means - mean;
-    const float m2 = fma((float)GEMM_PW, vec8_hsum(d * d), vec8_hsum(pm.odd));
-    return (float2)(mean, 1.0f / sqrt(m2 / (float)len + eps));
+  if (len == parts * GEMM_PW && parts % 8 == 0) {
+    float8 sum = 0.0f;
+    for (int p = 0; p < parts; p += 8) sum += vload16(0, s + 2 * p).even;  // (mean, M2) pairs
+    const float mean = vec8_hsum(sum) / (float)parts;
+    float8 spread = 0.0f, m2 = 0.0f;
+    for (int p = 0; p < parts; p += 8) {
+      const float16 pm = vload16(0, s + 2 * p);
+      const float8 d = pm.even - mean;
+      spread = fma(d, d, spread);
+      m2 += pm.odd;
+    }
+    const float total = fma((float)GEMM_PW, vec8_hsum(spread), vec8_hsum(m2));
+    return (float2)(mean, 1.0f / sqrt(total / (float)len + eps));
   }
   float total = 0.0f;
   for (int p = 0; p < parts; ++p) total += s[2 * p] * (float)min(GEMM_PW, len - p * GEMM_PW);

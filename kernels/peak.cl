@@ -1,17 +1,25 @@
 // Device peak probes (clpeak style) for the ops harness: fp32 FMA throughput and copy bandwidth.
 
-// Eight independent float16 FMA chains per work-item: enough to cover FMA latency on wide-vector
-// CPUs and plenty of parallel work on GPUs. 8 * 16 lanes * 2 flops per iteration.
+// PEAK_CHAINS independent float16 FMA chains per work-item: enough to cover FMA latency on
+// wide-vector CPUs and plenty of parallel work on GPUs, PEAK_CHAINS · 16 lanes · 2 flops per
+// iteration. The host gives 8 where registers hold 16 floats (8 zmm chains for AVX-512's 2
+// ports × 4 cycles) and 6 where they hold 8: AVX2's 16 ymm registers fit 12 chains and the
+// multiplier, where 8 chains (16 ymm + 2) spilled and read a third below the FMA peak.
+#ifndef PEAK_CHAINS
+#define PEAK_CHAINS 8
+#endif
 __kernel void peak_fma(const int iterations, const float a, __global float* out) {
   const float s = (float)get_global_id(0) * 1e-7f;
-  float16 b = (float16)(a);
-  float16 x0 = (float16)(s), x1 = x0 + 1e-3f, x2 = x0 + 2e-3f, x3 = x0 + 3e-3f;
-  float16 x4 = x0 + 4e-3f, x5 = x0 + 5e-3f, x6 = x0 + 6e-3f, x7 = x0 + 7e-3f;
-  for (int i = 0; i < iterations; ++i) {
-    x0 = fma(x0, b, b); x1 = fma(x1, b, b); x2 = fma(x2, b, b); x3 = fma(x3, b, b);
-    x4 = fma(x4, b, b); x5 = fma(x5, b, b); x6 = fma(x6, b, b); x7 = fma(x7, b, b);
-  }
-  const float16 r = ((x0 + x1) + (x2 + x3)) + ((x4 + x5) + (x6 + x7));
+  const float16 b = (float16)(a);
+  float16 x[PEAK_CHAINS];
+#pragma unroll
+  for (int c = 0; c < PEAK_CHAINS; ++c) x[c] = (float16)(s + 1e-3f * (float)c);
+  for (int i = 0; i < iterations; ++i)
+#pragma unroll
+    for (int c = 0; c < PEAK_CHAINS; ++c) x[c] = fma(x[c], b, b);
+  float16 r = x[0];
+#pragma unroll
+  for (int c = 1; c < PEAK_CHAINS; ++c) r += x[c];
   // One store per work-item keeps the chains alive without adding memory traffic.
   out[get_global_id(0)] = r.s0 + r.s1 + r.s2 + r.s3 + r.s4 + r.s5 + r.s6 + r.s7 + r.s8 + r.s9 +
                           r.sa + r.sb + r.sc + r.sd + r.se + r.sf;

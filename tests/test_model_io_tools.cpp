@@ -1,6 +1,7 @@
 // The Python reference behind every golden file: its unit tests (Philox known answers,
 // schedule, DDIM, Double-Take, JMI, batch invariance) pass, and the committed goldens
-// regenerate byte for byte from tools/make_goldens.py and tools/make_sampler_goldens.py.
+// regenerate from tools/make_goldens.py and tools/make_sampler_goldens.py (floats to 1e-6 of their
+// largest magnitude, the rest byte for byte: other CPUs round the reference's maths differently).
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>

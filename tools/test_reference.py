@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Unit tests of the Python reference (Philox, schedule, DDIM, Double-Take, JMI, sampler) and a
-check that the committed goldens regenerate byte for byte. Run: /usr/bin/python3 tools/test_reference.py
-(the C++ suite runs it too, see tests/test_model_io_tools.cpp)."""
+check that the committed goldens regenerate (floats to within 1e-6, the rest byte for byte).
+Run: /usr/bin/python3 tools/test_reference.py (the C++ suite runs it too, see
+tests/test_model_io_tools.cpp)."""
 import math
 import os
 import subprocess
@@ -207,7 +208,10 @@ class GoldensTest(unittest.TestCase):
             for u in range(2):
                 np.testing.assert_allclose(got[f"u{u}_out"], want[f"u{u}_out"], atol=1e-5)
 
-    def test_goldens_regenerate_byte_for_byte(self):
+    def test_goldens_regenerate(self):
+        # Byte for byte where no float maths is involved (the model file, the integer arrays);
+        # the float arrays to within 1e-6 of their largest magnitude: torch's BLAS and numpy's
+        # libm take other code paths per CPU (AVX-512 against AVX2: the last 1–2 ulps move).
         data = os.path.join(HERE, "..", "tests", "data")
         with tempfile.TemporaryDirectory() as out:
             for script in ("make_goldens.py", "make_sampler_goldens.py"):
@@ -216,8 +220,22 @@ class GoldensTest(unittest.TestCase):
             made = sorted(os.listdir(out))
             self.assertEqual(made, sorted(f for f in os.listdir(data) if f.endswith((".npz", ".onnx"))))
             for name in made:
-                with open(os.path.join(out, name), "rb") as a, open(os.path.join(data, name), "rb") as b:
-                    self.assertTrue(a.read() == b.read(), f"{name} differs from tests/data/{name}")
+                mine, committed = os.path.join(out, name), os.path.join(data, name)
+                if not name.endswith(".npz"):
+                    with open(mine, "rb") as a, open(committed, "rb") as b:
+                        self.assertTrue(a.read() == b.read(), f"{name} differs from tests/data/{name}")
+                    continue
+                got, want = np.load(mine), np.load(committed)
+                self.assertEqual(sorted(got.files), sorted(want.files), name)
+                for key in want.files:
+                    g, w = got[key], want[key]
+                    self.assertEqual((g.dtype, g.shape), (w.dtype, w.shape), f"{name}[{key}]")
+                    if w.dtype.kind != "f":
+                        self.assertTrue(np.array_equal(g, w), f"{name}[{key}] differs")
+                        continue
+                    scale = float(np.abs(w).max()) if w.size else 0.0
+                    np.testing.assert_allclose(g, w, rtol=0, atol=1e-6 * max(scale, 1e-30),
+                                               err_msg=f"{name}[{key}]")
 
 
 if __name__ == "__main__":

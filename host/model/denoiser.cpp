@@ -127,7 +127,8 @@ Workspace Denoiser::workspace(int B, int N) const {
   ws.ff = floats(ctx_, rows * cfg.d_ff);
   ws.x0 = floats(ctx_, rows * cfg.feature_dim);
   if (weights_.layernorms_folded) {
-    const std::size_t stats = ops::gemm_stats_floats(int(rows), cfg.d_model);
+    const std::size_t stats =
+        ops::gemm_stats_floats(int(rows), cfg.d_model, ops::cpu_panel_width(ctx_.device()));
     ws.sum_stats = floats(ctx_, stats);
     ws.seq_stats = floats(ctx_, stats);
   }

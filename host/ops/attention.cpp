@@ -11,9 +11,11 @@
 namespace sigcl::ops {
 namespace {
 
-constexpr int kQueryVectors = 2;                        // ATT_QV of kernels/attention.cl
-constexpr int kQueriesPerItem = 16 * kQueryVectors;     // its ATT_QB
-constexpr const char* kTuningVersion = "attention.v2";  // bump when a kernel changes
+// kernels/attention.cl's register tiles: full size where vector registers hold 16 floats,
+// ATT_NARROW (a quarter) where they hold fewer; queries per work-item, its ATT_QB, follow.
+bool narrow_tiles(const cl::DeviceInfo& device) { return device.native_float_width < 16; }
+int queries_per_item(const cl::DeviceInfo& device) { return narrow_tiles(device) ? 16 : 32; }
+constexpr const char* kTuningVersion = "attention.v3";  // bump when a kernel changes
 
 // Keys per local tile of attention_group: K and V tiles of 8 KB each at any head dim ≤ 64
 // (32 keys), 16 keys at 128; halved until they fit the device's local memory.
@@ -38,12 +40,14 @@ void run_variant(cl::Context& ctx, const AttentionVariant& v, const AttentionArg
                    "attention_group");
     return;
   }
+  const int qb = queries_per_item(ctx.device());
   cl::Kernel& k = ctx.cached_kernel("attention.cl", "attention",
-                                    "-DATT_QV=" + std::to_string(kQueryVectors) +
+                                    "-DATT_QV=" + std::to_string(qb / 16) + " -DATT_NARROW=" +
+                                        std::to_string(int(narrow_tiles(ctx.device()))) +
                                         " -DATT_HD_MAX=" + std::to_string(kAttentionMaxHeadDim));
   k.args(a.tokens, a.heads, a.head_dim, q_scale, *a.qkv.buffer, int(a.qkv.offset), ld_qkv,
          *a.out.buffer, int(a.out.offset), ld_out);
-  const std::size_t blocks = (a.tokens + kQueriesPerItem - 1) / kQueriesPerItem;
+  const std::size_t blocks = (a.tokens + qb - 1) / qb;
   ctx.launch(k, cl::Range(blocks, a.heads, a.windows), cl::Range(1, 1, 1), "attention");
 }
 

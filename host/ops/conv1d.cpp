@@ -1,15 +1,26 @@
 #include "host/ops/conv1d.h"
 
+#include <algorithm>
+
 #include "host/ops/launch.h"
 
 namespace sigcl::ops {
 namespace {
 
-constexpr int kTimesPerItem = 6;  // CONV_T in conv1d.cl
+// An item's register block: CONV_T output times × CONV_NV float16 vectors of output channels.
+// Where registers hold 16 floats: 6 times × four vectors (24 accumulators), fewer vectors
+// where the layer's padding would waste them. Where they hold 8 (AVX2's 16 registers), 3 × 2:
+// 12 registers' worth, which ran the paper's stack ~1.3× faster than 6 × 4 spilling and than
+// 6 × 1 (measured on an AVX2 EPYC).
+struct ConvTile {
+  int times, vectors;
+};
 
-// CONV_NV, float16 vectors of output channels per item: four (24 accumulators with CONV_T)
-// where the layer has the channels, fewer than its padding would waste otherwise.
-int channel_vectors(int out_channels) { return out_channels > 32 ? 4 : out_channels > 16 ? 2 : 1; }
+ConvTile conv_tile(const cl::DeviceInfo& device, int out_channels) {
+  const int wanted = out_channels > 32 ? 4 : out_channels > 16 ? 2 : 1;
+  if (device.native_float_width < 16) return {3, std::min(wanted, 2)};
+  return {6, wanted};
+}
 
 }  // namespace
 
@@ -48,8 +59,8 @@ void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight, con
   // Pack the weights tap-major with padded channels (a few hundred KiB at most, once per
   // layer and generation). The scratch buffer may be released right after the launches: OpenCL
   // keeps it alive until the enqueued kernels that use it have finished.
-  const int nv = channel_vectors(s.out_channels);
-  const int item_channels = 16 * nv;
+  const ConvTile tile = conv_tile(ctx.device(), s.out_channels);
+  const int item_channels = 16 * tile.vectors;
   const std::size_t c_items = (s.out_channels + item_channels - 1) / item_channels;
   const int cout_padded = int(c_items) * item_channels;
   const int taps = s.in_channels * s.kernel;
@@ -58,10 +69,12 @@ void conv1d(cl::Context& ctx, const cl::Buffer& x, const cl::Buffer& weight, con
   pack.args(s.out_channels, s.in_channels, s.kernel, cout_padded, weight, bias, packed);
   // A fixed local size (16 divides cout_padded): one PoCL compile serves every layer.
   ctx.launch(pack, cl::Range(cout_padded, std::size_t(taps) + 1), cl::Range(16, 1));
-  cl::Kernel& k = ctx.cached_kernel("conv1d.cl", "conv1d_block", "-DCONV_NV=" + std::to_string(nv));
+  cl::Kernel& k = ctx.cached_kernel(
+      "conv1d.cl", "conv1d_block",
+      "-DCONV_T=" + std::to_string(tile.times) + " -DCONV_NV=" + std::to_string(tile.vectors));
   k.args(s.in_channels, s.in_length, s.out_channels, s.kernel, s.stride, s.padding, Lout,
          silu ? 1 : 0, time_major ? 1 : 0, out_offset, out_ld, cout_padded, x, packed, y);
-  const std::size_t t_items = (Lout + kTimesPerItem - 1) / kTimesPerItem;
+  const std::size_t t_items = (Lout + tile.times - 1) / tile.times;
   // Each item is a register block with loops inside, which PoCL does not vectorise across
   // items: small groups just batch items into one task.
   ctx.launch(k, cl::Range(t_items, c_items, s.batch),

@@ -11,7 +11,7 @@
 namespace sigcl::ops {
 namespace {
 
-constexpr int kPanel = 64;  // output columns per packed panel: gemm_cpu.cl's GEMM_NV = 4
+constexpr int kWidestPanel = 64;  // cpu_panel_width's largest: what shared vectors pad to
 
 bool uses(const PackedLinear& layer, GemmVariant v) {
   for (GemmVariant c : layer.variant)
@@ -31,6 +31,14 @@ std::vector<float> pack_panels(const float* W, int N, int K, int width) {
 }
 
 }  // namespace
+
+int cpu_panel_width(const cl::DeviceInfo& device) {
+  // gemm_cpu.cl's register tile is 6 rows × one panel: 24 accumulators of 16 floats fill
+  // AVX-512's 32 registers; with 8-float registers (AVX2's 16) the 64-wide tile would need 48
+  // and spill on every FMA, so those devices get 16-wide panels (12 accumulators, 2.4× the
+  // model's speed on an AVX2 EPYC).
+  return device.native_float_width >= 16 ? kWidestPanel : kNarrowestCpuPanel;
+}
 
 const char* variant_name(GemmVariant v) {
   switch (v) {
@@ -74,7 +82,7 @@ PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, in
   PackedLinear layer;
   layer.N = N;
   layer.K = K;
-  layer.panel_width = kPanel;
+  layer.panel_width = cpu_panel_width(ctx.device());
   const int padded = (N + layer.panel_width - 1) / layer.panel_width * layer.panel_width;
   std::vector<float> bias(padded, 0.0f);
   if (b) std::copy(b, b + N, bias.begin());
@@ -116,7 +124,7 @@ PackedLinear prepare_linear_after_layernorm(cl::Context& ctx, const float* W, co
     throw InputError("prepare_linear_after_layernorm: weight shape [" + std::to_string(N) + ", " +
                      std::to_string(K) + "] must be positive");
   std::vector<float> folded(std::size_t(N) * K), bias(N);
-  std::vector<float> c(std::size_t(N + kPanel - 1) / kPanel * kPanel, 0.0f);
+  std::vector<float> c(std::size_t(N + kWidestPanel - 1) / kWidestPanel * kWidestPanel, 0.0f);
   for (int n = 0; n < N; ++n) {
     double shift = b ? b[n] : 0.0, sum = 0.0;
     for (int k = 0; k < K; ++k) {
@@ -135,12 +143,12 @@ PackedLinear prepare_linear_after_layernorm(cl::Context& ctx, const float* W, co
   return layer;
 }
 
-std::size_t gemm_stats_floats(int rows, int width) {
-  return std::size_t(rows) * ((width + kPanel - 1) / kPanel) * 2;
+std::size_t gemm_stats_floats(int rows, int width, int panel_width) {
+  return std::size_t(rows) * ((width + panel_width - 1) / panel_width) * 2;
 }
 
 cl::Buffer pad_to_panels(cl::Context& ctx, const std::vector<float>& v) {
-  std::vector<float> padded((v.size() + kPanel - 1) / kPanel * kPanel, 0.0f);
+  std::vector<float> padded((v.size() + kWidestPanel - 1) / kWidestPanel * kWidestPanel, 0.0f);
   std::copy(v.begin(), v.end(), padded.begin());
   return ctx.upload(padded);
 }
@@ -158,22 +166,25 @@ void check_layernorm_args(GemmVariant variant, const PackedLinear& layer, const 
   if (a.x_ln.stats) {
     if (!layer.fold_c)
       throw InputError("linear: x_ln needs a layer from prepare_linear_after_layernorm");
-    require_elements("linear", "x_ln.stats", *a.x_ln.stats, gemm_stats_floats(a.M, layer.K));
+    require_elements("linear", "x_ln.stats", *a.x_ln.stats,
+                     gemm_stats_floats(a.M, layer.K, layer.panel_width));
   }
   if (a.residual_ln.stats) {
     if (!a.residual.buffer) throw InputError("linear: residual_ln without a residual");
     if (!a.residual_ln.gamma || !a.residual_ln.beta)
       throw InputError("linear: residual_ln needs gamma and beta");
-    const std::size_t padded = (layer.N + kPanel - 1) / kPanel * kPanel;
+    const std::size_t padded =
+        (layer.N + layer.panel_width - 1) / layer.panel_width * layer.panel_width;
     require_elements("linear", "residual_ln.stats", *a.residual_ln.stats,
-                     gemm_stats_floats(a.M, layer.N));
+                     gemm_stats_floats(a.M, layer.N, layer.panel_width));
     require_elements("linear", "residual_ln.gamma", *a.residual_ln.gamma, padded);
     require_elements("linear", "residual_ln.beta", *a.residual_ln.beta, padded);
   }
   if (a.x_ln.stats && a.residual_ln.stats && a.x_ln.eps != a.residual_ln.eps)
     throw InputError("linear: x_ln and residual_ln must share one eps");
   if (a.stats_out)
-    require_elements("linear", "stats_out", *a.stats_out, gemm_stats_floats(a.M, layer.N));
+    require_elements("linear", "stats_out", *a.stats_out,
+                     gemm_stats_floats(a.M, layer.N, layer.panel_width));
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ struct PackedLinear {
   int N = 0, K = 0;
   std::array<GemmVariant, kGemmBuckets> variant{};    // the choice per M bucket
   std::array<GemmTiledConfig, kGemmBuckets> tiled{};  // the tiled geometry per M bucket
-  int panel_width = 64;                               // output columns per packed panel (cpu)
+  int panel_width = 64;                               // cpu_panel_width(device) (cpu)
   cl::Buffer panels;  // [ceil(N/panel_width)][K][panel_width], zero past N (cpu)
   cl::Buffer plain;   // [N][K] as given (tiled, clblast)
   cl::Buffer bias;    // [ceil(N/panel_width)·panel_width], zero past N (all); nullptr b: zeros
@@ -101,9 +101,14 @@ PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, in
 // (S·W'ᵀ − μ·c)/σ + b' from the rows' statistics (LinearArgs::x_ln).
 PackedLinear prepare_linear_after_layernorm(cl::Context& ctx, const float* W, const float* b,
                                             const float* gamma, const float* beta, int N, int K);
-// Floats of the statistics of `rows` rows of `width` values (LinearArgs::stats_out).
-std::size_t gemm_stats_floats(int rows, int width);
-// v zero-padded to whole panels: what the epilogue's vector loads of γ and β read.
+// Output columns per packed panel of the cpu variant on `device` (PackedLinear::panel_width),
+// and the narrowest it gives: what a device-independent bound on the statistics assumes.
+int cpu_panel_width(const cl::DeviceInfo& device);
+constexpr int kNarrowestCpuPanel = 16;
+// Floats of the statistics of `rows` rows of `width` values (LinearArgs::stats_out) for layers
+// of `panel_width` (one mean and M2 per row and panel).
+std::size_t gemm_stats_floats(int rows, int width, int panel_width);
+// v zero-padded to whole panels of any width: what the epilogue's vector loads of γ and β read.
 cl::Buffer pad_to_panels(cl::Context& ctx, const std::vector<float>& v);
 
 // Runs the variant chosen for args.M. Bad shapes or views throw InputError.

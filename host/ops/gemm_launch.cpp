@@ -44,7 +44,9 @@ struct CpuBlocking {
 // model's shapes: two panels ~3–5 % faster than one, three slower (too few items to balance);
 // splitting the rows into groups of 96 or 384 at M = 1576, up to 1.7× slower at N = 512. So a
 // layer with fewer than 4 panels per compute unit gets one panel per item, and rows are split
-// only when that still leaves fewer than 2 items per compute unit.
+// only when that still leaves fewer than 2 items per compute unit. With AVX2's 16-column panels
+// two per item stay best: four or eight (the same 64 or 128 columns as before) measured 5–9 %
+// slower over interleaved model runs at 1 and 8 windows.
 CpuBlocking cpu_blocking(const cl::DeviceInfo& device, int M, int N, int panel_width) {
   const int cus = int(std::max<std::uint32_t>(1, device.compute_units));
   const int row_blocks = (M + kCpuRows - 1) / kCpuRows;

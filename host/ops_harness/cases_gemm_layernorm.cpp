@@ -86,12 +86,13 @@ OpCase make_case(const LnSpec& s) {
         auto residual_layer =
             std::make_shared<PackedLinear>(prepare_linear(ctx, w2.data(), b2.data(), s.D, K2, cpu));
         auto bufs = upload_all(ctx, {&x0, &r0, &z});
-        bufs->push_back(ctx.alloc(M * D * sizeof(float)));                        // 3: S
-        bufs->push_back(ctx.alloc(gemm_stats_floats(s.M, s.D) * sizeof(float)));  // 4: stats
-        bufs->push_back(ctx.alloc(M * s.N1 * sizeof(float)));                     // 5: Y1
-        bufs->push_back(ctx.alloc(M * D * sizeof(float)));                        // 6: Y2
-        bufs->push_back(pad_to_panels(ctx, gamma));                               // 7
-        bufs->push_back(pad_to_panels(ctx, beta));                                // 8
+        const std::size_t stats = gemm_stats_floats(s.M, s.D, producer->panel_width);
+        bufs->push_back(ctx.alloc(M * D * sizeof(float)));     // 3: S
+        bufs->push_back(ctx.alloc(stats * sizeof(float)));     // 4: stats
+        bufs->push_back(ctx.alloc(M * s.N1 * sizeof(float)));  // 5: Y1
+        bufs->push_back(ctx.alloc(M * D * sizeof(float)));     // 6: Y2
+        bufs->push_back(pad_to_panels(ctx, gamma));            // 7
+        bufs->push_back(pad_to_panels(ctx, beta));             // 8
 
         PreparedCase p;
         p.run = [&ctx, bufs, producer, after_ln, residual_layer, s] {
@@ -136,7 +137,7 @@ OpCase make_case(const LnSpec& s) {
 }  // namespace
 
 std::vector<OpCase> gemm_layernorm_cases() {
-  // One row; D not a multiple of the 64-column panels (partial statistics, masked epilogue
+  // One row; D not a multiple of the panels (16 or 64 columns: partial statistics, masked epilogue
   // loads) with N below one panel; the paper's layer shapes on one window (QKV after norm2, FF1
   // with GELU after norm1) and on eight.
   return {make_case({1, 512, 77, 45}),

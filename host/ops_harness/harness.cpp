@@ -75,6 +75,20 @@ double time_copy_of(cl::Context& ctx, double bytes, double min_total_seconds) {
   return time_peak_copy(ctx, n16, min_total_seconds, 5);
 }
 
+namespace {
+
+// peak_fma's chains per work-item for `device` (kernels/peak.cl), and its flops per iteration.
+int peak_chains(const cl::DeviceInfo& device) { return device.native_float_width >= 16 ? 8 : 6; }
+double peak_flops_per_iteration(const cl::DeviceInfo& device) {
+  return peak_chains(device) * 16 * 2;
+}
+cl::Kernel& peak_fma(cl::Context& ctx) {
+  return ctx.cached_kernel("peak.cl", "peak_fma",
+                           "-DPEAK_CHAINS=" + std::to_string(peak_chains(ctx.device())));
+}
+
+}  // namespace
+
 Peak measure_peak(cl::Context& ctx) {
   const auto& dev = ctx.device();
   const bool cpu = dev.is_cpu();
@@ -85,7 +99,7 @@ Peak measure_peak(cl::Context& ctx) {
     const std::size_t global =
         cpu ? std::size_t(dev.compute_units) * 32 : std::size_t(dev.compute_units) * 2048;
     cl::Buffer out = ctx.alloc(global * sizeof(float));
-    cl::Kernel& k = ctx.cached_kernel("peak.cl", "peak_fma");
+    cl::Kernel& k = peak_fma(ctx);
     int iterations = 256;
     const float a = 0.999f;
     auto run = [&] {
@@ -99,7 +113,7 @@ Peak measure_peak(cl::Context& ctx) {
       iterations *= 4;
     }
     const double s = time_runs(ctx, run, 0.2, 5).median_seconds;
-    peak.gflops = double(global) * iterations * 8 * 16 * 2 / s * 1e-9;
+    peak.gflops = double(global) * iterations * peak_flops_per_iteration(dev) / s * 1e-9;
   }
   {
     const int n16 = 1 << 20;  // 64 MiB per buffer: far beyond caches
@@ -111,16 +125,16 @@ Peak measure_peak(cl::Context& ctx) {
 
 LaunchCost measure_launch_cost(cl::Context& ctx, const Peak& peak, double work_seconds) {
   constexpr int kLaunches = 200;
-  constexpr double kFlopsPerIteration = 8 * 16 * 2;  // peak_fma's chains
   LaunchCost cost;
   // A GPU's work-item is a lane, not a compute unit's worth of FMA: the probe is for CPUs.
   if (!ctx.device().is_cpu()) return cost;
   cost.units = int(std::max<std::uint32_t>(1, ctx.device().compute_units));
   const double unit_flops = peak.gflops * 1e9 / cost.units;
-  const int iterations = std::max(1, int(work_seconds * unit_flops / kFlopsPerIteration));
-  cost.work_seconds = iterations * kFlopsPerIteration / unit_flops;
+  const double flops_per_iteration = peak_flops_per_iteration(ctx.device());
+  const int iterations = std::max(1, int(work_seconds * unit_flops / flops_per_iteration));
+  cost.work_seconds = iterations * flops_per_iteration / unit_flops;
   cl::Buffer out = ctx.alloc(std::size_t(cost.units) * sizeof(float));
-  cl::Kernel& k = ctx.cached_kernel("peak.cl", "peak_fma");
+  cl::Kernel& k = peak_fma(ctx);
   auto per_launch = [&](std::size_t items) {
     auto run = [&] {
       for (int i = 0; i < kLaunches; ++i) {

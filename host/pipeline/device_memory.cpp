@@ -83,7 +83,8 @@ BatchFootprint batch_footprint(const model_io::Config& c, int windows, int steps
   t.alloc(rows1 * c.d_ff * kFloat);
   t.alloc(rows1 * C * kFloat);
   // The row statistics of the folded LayerNorms (CPU devices; counted everywhere: a bound).
-  for (int i = 0; i < 2; ++i) t.alloc(ops::gemm_stats_floats(int(rows1), d) * kFloat);
+  for (int i = 0; i < 2; ++i)
+    t.alloc(ops::gemm_stats_floats(int(rows1), d, ops::kNarrowestCpuPanel) * kFloat);
   t.alloc(rows * C * kFloat);
   return t.result();
 }

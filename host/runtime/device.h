@@ -21,6 +21,8 @@ struct DeviceInfo {
   cl_device_type type = 0;
   std::uint32_t compute_units = 0;
   std::uint32_t clock_mhz = 0;
+  std::uint32_t native_float_width =
+      0;  // CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT: 16 on AVX-512, 8 on AVX2
   std::uint64_t global_mem_bytes = 0;
   std::uint64_t max_alloc_bytes = 0;
   std::uint64_t local_mem_bytes = 0;
