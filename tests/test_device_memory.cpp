@@ -210,7 +210,7 @@ TEST_CASE("device memory: weights over the budget are refused before anything is
   CHECK(ctx.memory().peak == before);  // not one buffer was made
 }
 
-TEST_CASE("device memory: SIGCL_DEVICE_MEMORY_LIMIT sets the budget; bad values are refused",
+TEST_CASE("device memory: SIGCL_DEVICE_MEMORY_LIMIT sets the budget, bad values are refused",
           "[device_memory]") {
   const auto& dev = test::context().device();
   {

@@ -152,7 +152,7 @@ TEST_CASE("the tuning cache lives in SIGCL_CACHE_DIR, XDG_CACHE_HOME/sigcl or ~/
   CHECK(ops::TuningCache::default_path() == "/home/u/.cache/sigcl/tuning.json");
 }
 
-TEST_CASE("each GEMM variant runs its own kernels; SIGCL_GEMM_VARIANT forces one", "[gemm]") {
+TEST_CASE("each GEMM variant runs its own kernels, SIGCL_GEMM_VARIANT forces one", "[gemm]") {
   auto& ctx = test::context();
   const int M = 30;
   cl::Buffer x = ctx.upload(ops::random_floats(M * kK, 3));
@@ -174,7 +174,8 @@ TEST_CASE("each GEMM variant runs its own kernels; SIGCL_GEMM_VARIANT forces one
     ctx.finish();
     ctx.set_profiler(nullptr);
     std::vector<std::string> seen;
-    for (const auto& [label, t] : prof.totals()) seen.push_back(label);
+    // With a profiler attached, labels carry the shape after the kernel's name.
+    for (const auto& [label, t] : prof.totals()) seen.push_back(label.substr(0, label.find(' ')));
     CHECK(seen == names);
   }
   ScopedEnv env("SIGCL_GEMM_VARIANT", "fast");
@@ -197,4 +198,25 @@ TEST_CASE("linear refuses views that overrun their buffers or alias", "[gemm]") 
   a = ops::LinearArgs::dense(4, x, x);
   CHECK_THROWS_WITH(ops::linear(ctx, layer, a), Catch::Contains("alias"));
   ops::linear(ctx, layer, x, y, 10);  // the largest M that fits runs
+}
+
+TEST_CASE("the cpu panels follow the vector registers unless a width is asked for", "[gemm]") {
+  auto& ctx = test::context();
+  const auto W = ops::random_floats(kN * kK, 1);
+  ops::PrepareOptions o;
+  o.variant = ops::GemmVariant::cpu;
+  const int native = ops::cpu_panel_width(ctx.device());
+  CHECK(native == (ctx.device().native_float_width >= 16 ? 64 : 16));
+  CHECK(ops::prepare_linear(ctx, W.data(), nullptr, kN, kK, o).panel_width == native);
+  o.panel_width = 32;
+  CHECK(ops::prepare_linear(ctx, W.data(), nullptr, kN, kK, o).panel_width == 32);
+  for (int bad : {-16, 8, 24, 80}) {
+    o.panel_width = bad;
+    CHECK_THROWS_WITH(ops::prepare_linear(ctx, W.data(), nullptr, kN, kK, o),
+                      Catch::Contains("panel width " + std::to_string(bad)));
+  }
+  o.panel_width = 16;
+  o.variant = ops::GemmVariant::tiled;
+  CHECK_THROWS_WITH(ops::prepare_linear(ctx, W.data(), nullptr, kN, kK, o),
+                    Catch::Contains("needs variant cpu"));
 }

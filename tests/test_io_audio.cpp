@@ -104,7 +104,7 @@ TEST_CASE("audio: empty, truncated, unknown and missing files are refused naming
                     {"cut.flac"});
 }
 
-TEST_CASE("audio: ADPCM, MP3 and other formats are refused with what is read; a broken Ogg too",
+TEST_CASE("audio: ADPCM, MP3 and other formats are refused with what is read, a broken Ogg too",
           "[io][audio]") {
   const std::string dir = test::temp_dir();
   check_input_error(

@@ -66,7 +66,7 @@ TEST_CASE("active mask: joints above rho x max and v_min, plus parents to the de
   CHECK(jmi::compute_active_mask(r6, n, {0.0, 10.0, 0}).count() == 0);
 }
 
-TEST_CASE("active mask: a still clip has no active joint; manual masks are taken as given",
+TEST_CASE("active mask: a still clip has no active joint, manual masks are taken as given",
           "[motion][jmi]") {
   const auto still = clip(20, {});
   CHECK(jmi::compute_active_mask(still, 20).count() == 0);

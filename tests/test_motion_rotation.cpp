@@ -63,7 +63,7 @@ TEST_CASE("rotation: axis-angle -> 6D -> axis-angle round-trips, near 0 and near
   }
 }
 
-TEST_CASE("rotation: the 6D form is the first two rows; Gram-Schmidt repairs a noisy pair",
+TEST_CASE("rotation: the 6D form is the first two rows, Gram-Schmidt repairs a noisy pair",
           "[motion][rotation]") {
   const Mat3 r = axis_angle_to_matrix({0.3, -0.2, 0.9});
   const Rot6d r6 = matrix_to_rot6d(r);
@@ -81,7 +81,7 @@ TEST_CASE("rotation: the 6D form is the first two rows; Gram-Schmidt repairs a n
   for (int i = 0; i < 9; ++i) CHECK(ztz[i] == Approx(i % 4 == 0 ? 1.0 : 0.0).margin(1e-12));
 }
 
-TEST_CASE("rotation: quaternion and matrix forms agree; slerp interpolates the angle",
+TEST_CASE("rotation: quaternion and matrix forms agree, slerp interpolates the angle",
           "[motion][rotation]") {
   std::mt19937 rng(3);
   for (int k = 0; k < 100; ++k) {

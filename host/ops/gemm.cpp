@@ -82,7 +82,13 @@ PackedLinear prepare_linear(cl::Context& ctx, const float* W, const float* b, in
   PackedLinear layer;
   layer.N = N;
   layer.K = K;
-  layer.panel_width = cpu_panel_width(ctx.device());
+  layer.panel_width = options.panel_width ? options.panel_width : cpu_panel_width(ctx.device());
+  if (options.panel_width &&
+      (options.panel_width < 16 || options.panel_width % 16 || options.panel_width > kWidestPanel ||
+       options.variant != GemmVariant::cpu))
+    throw InputError("prepare_linear: panel width " + std::to_string(options.panel_width) +
+                     " needs variant cpu and a multiple of 16 up to " +
+                     std::to_string(kWidestPanel));
   const int padded = (N + layer.panel_width - 1) / layer.panel_width * layer.panel_width;
   std::vector<float> bias(padded, 0.0f);
   if (b) std::copy(b, b + N, bias.begin());

@@ -90,6 +90,9 @@ struct PrepareOptions {
   TuningCache* cache = nullptr;        // nullptr: TuningCache::shared()
   // With variant = tiled: this geometry for every M (else the default one).
   std::optional<GemmTiledConfig> tiled;
+  // With variant = cpu: panels of this many columns (16, 32, 48 or 64) instead of
+  // cpu_panel_width(device), so that either register tile can be checked on any device.
+  int panel_width = 0;
 };
 
 // W [N, K] row-major, b [N] (or nullptr): uploads the layouts the chosen variants need.

@@ -18,6 +18,7 @@ struct GemmSpec {
   bool strided = false;  // offsets and leading dimensions wider than the matrices
   int check_rows = 0;    // > 0: compare only this many rows spread over M (giant shapes)
   std::optional<GemmTiledConfig> tiled = std::nullopt;  // with variant tiled: this geometry
+  int panel_width = 0;  // with variant cpu: panels of this width (0: the device's)
 };
 
 struct Layout {
@@ -42,6 +43,7 @@ std::string shape_of(const GemmSpec& s) {
   if (s.residual) t += " +res";
   if (s.strided) t += " strided";
   if (s.tiled) t += " " + s.tiled->name();
+  if (s.panel_width) t += " panel=" + std::to_string(s.panel_width);
   return t;
 }
 
@@ -68,6 +70,7 @@ struct GemmFixture {
     PrepareOptions opt;
     opt.variant = s.variant;
     opt.tiled = s.tiled;
+    opt.panel_width = s.panel_width;
     layer = prepare_linear(ctx, W.data(), b.data(), s.N, s.K, opt);
     dx = ctx.upload(x);
     dy = ctx.upload(y_init);
@@ -164,6 +167,15 @@ std::vector<OpCase> gemm_cases() {
     cases.push_back(make_case({1579, 129, 67, v, A::none, false, false}));
     cases.push_back(make_case({5, 1, 1, v, A::none, true, false}));
     cases.push_back(make_case({13, 33, 600, v, A::gelu, true, true}));
+  }
+  // The cpu kernel's register tile at both widths (gemm_cpu.cl: 6 × 16 for 8-float vector
+  // registers, 6 × 64 for 16-float ones), whichever the device takes, over the same edges.
+  for (int pw : {16, 64}) {
+    const auto v = GemmVariant::cpu;
+    cases.push_back(make_case({1, 77, 45, v, A::silu, false, true, 0, std::nullopt, pw}));
+    cases.push_back(make_case({197, 77, 45, v, A::gelu, true, true, 0, std::nullopt, pw}));
+    cases.push_back(make_case({131, 129, 67, v, A::none, false, false, 0, std::nullopt, pw}));
+    cases.push_back(make_case({13, 33, 600, v, A::gelu, true, true, 0, std::nullopt, pw}));
   }
   // Every geometry of the tiled kernel's search space (gemm_tiled_config.h) over the same
   // edges: M = 1 and N, K below one tile; M, N, K not multiples of any tile or K step.
