@@ -206,7 +206,7 @@ TEST_CASE("the cpu panels follow the vector registers unless a width is asked fo
   ops::PrepareOptions o;
   o.variant = ops::GemmVariant::cpu;
   const int native = ops::cpu_panel_width(ctx.device());
-  CHECK(native == (ctx.device().native_float_width >= 16 ? 64 : 16));
+  CHECK(native == (ctx.device().wide_vectors() ? 64 : 16));
   CHECK(ops::prepare_linear(ctx, W.data(), nullptr, kN, kK, o).panel_width == native);
   o.panel_width = 32;
   CHECK(ops::prepare_linear(ctx, W.data(), nullptr, kN, kK, o).panel_width == 32);

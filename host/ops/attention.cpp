@@ -13,7 +13,7 @@ namespace {
 
 // kernels/attention.cl's register tiles: full size where vector registers hold 16 floats,
 // ATT_NARROW (a quarter) where they hold fewer; queries per work-item, its ATT_QB, follow.
-bool narrow_tiles(const cl::DeviceInfo& device) { return device.native_float_width < 16; }
+bool narrow_tiles(const cl::DeviceInfo& device) { return !device.wide_vectors(); }
 int queries_per_item(const cl::DeviceInfo& device) { return narrow_tiles(device) ? 16 : 32; }
 constexpr const char* kTuningVersion = "attention.v3";  // bump when a kernel changes
 

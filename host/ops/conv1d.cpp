@@ -18,7 +18,7 @@ struct ConvTile {
 
 ConvTile conv_tile(const cl::DeviceInfo& device, int out_channels) {
   const int wanted = out_channels > 32 ? 4 : out_channels > 16 ? 2 : 1;
-  if (device.native_float_width < 16) return {3, std::min(wanted, 2)};
+  if (!device.wide_vectors()) return {3, std::min(wanted, 2)};
   return {6, wanted};
 }
 

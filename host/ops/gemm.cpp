@@ -37,7 +37,7 @@ int cpu_panel_width(const cl::DeviceInfo& device) {
   // AVX-512's 32 registers; with 8-float registers (AVX2's 16) the 64-wide tile would need 48
   // and spill on every FMA, so those devices get 16-wide panels (12 accumulators, 2.4× the
   // model's speed on an AVX2 EPYC).
-  return device.native_float_width >= 16 ? kWidestPanel : kNarrowestCpuPanel;
+  return device.wide_vectors() ? kWidestPanel : kNarrowestCpuPanel;
 }
 
 const char* variant_name(GemmVariant v) {

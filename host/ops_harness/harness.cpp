@@ -78,7 +78,7 @@ double time_copy_of(cl::Context& ctx, double bytes, double min_total_seconds) {
 namespace {
 
 // peak_fma's chains per work-item for `device` (kernels/peak.cl), and its flops per iteration.
-int peak_chains(const cl::DeviceInfo& device) { return device.native_float_width >= 16 ? 8 : 6; }
+int peak_chains(const cl::DeviceInfo& device) { return device.wide_vectors() ? 8 : 6; }
 double peak_flops_per_iteration(const cl::DeviceInfo& device) {
   return peak_chains(device) * 16 * 2;
 }

@@ -21,8 +21,8 @@ struct DeviceInfo {
   cl_device_type type = 0;
   std::uint32_t compute_units = 0;
   std::uint32_t clock_mhz = 0;
-  std::uint32_t native_float_width =
-      0;  // CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT: 16 on AVX-512, 8 on AVX2
+  // CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT: 16 on AVX-512, 8 on AVX2.
+  std::uint32_t native_float_width = 0;
   std::uint64_t global_mem_bytes = 0;
   std::uint64_t max_alloc_bytes = 0;
   std::uint64_t local_mem_bytes = 0;
@@ -33,6 +33,10 @@ struct DeviceInfo {
 
   bool is_cpu() const { return (type & CL_DEVICE_TYPE_CPU) != 0; }
   bool is_gpu() const { return (type & CL_DEVICE_TYPE_GPU) != 0; }
+  // A vector register holds a float16 (AVX-512), so the CPU kernels' register tiles are sized
+  // for 16-float vectors; otherwise (AVX2: a float16 is two of its 16 registers) they take
+  // tiles a quarter the size.
+  bool wide_vectors() const { return native_float_width >= 16; }
   // A software simulator (Oclgrind reports itself as a GPU): never a default, only when named.
   bool is_simulator() const;
   std::string type_name() const;
