@@ -10,7 +10,7 @@ float gemm_activate(float v, int act) {
   return v;
 }
 
-float16 gemm_activate16(float16 v, int act) {
+inline __attribute__((always_inline)) float16 gemm_activate16(float16 v, int act) {
   if (act == GEMM_ACT_GELU) return 0.5f * v * (1.0f + sigcl_erf16(v * M_SQRT1_2_F));
   if (act == GEMM_ACT_SILU) return v / (1.0f + exp(-v));
   return v;

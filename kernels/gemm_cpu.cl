@@ -35,63 +35,87 @@
 #endif
 #define GEMM_PW (16 * GEMM_NV)
 
+// A software prefetch of the cache line at p (rw: 1 for a line about to be written). The host
+// sets GEMM_SW_PREFETCH on CPU devices, whose OpenCL compilers are clang (PoCL, Intel's), but
+// not on Oclgrind, which cannot run clang's builtin ("undefined external function
+// llvm.prefetch"); OpenCL's own prefetch() compiles to nothing on PoCL 3.1. Elsewhere a no-op.
+#if GEMM_SW_PREFETCH
+#define GEMM_PREFETCH(p, rw) __builtin_prefetch((p), (rw), 3)
+#else
+#define GEMM_PREFETCH(p, rw)
+#endif
+
 #if GEMM_MR * GEMM_NV + GEMM_NV > 30
 #error "GEMM_MR·GEMM_NV accumulators and GEMM_NV W vectors must fit 32 vector registers"
 #endif
 
 // LayerNorm without its own pass (the post-LN encoder, docs/design.md#denoiser): a GEMM that
 // writes a LayerNorm's input S also writes, per row and panel, the mean and the centred sum of
-// squares (M2) of its GEMM_PW columns (stats_out, [M][ceil(N/GEMM_PW)][2]); a later GEMM
-// combines a row's partials (Chan's pairwise update, as exact as a two-pass variance) into its
-// mean μ and 1/σ and uses them in its epilogue:
+// squares (M2) of its GEMM_PW columns; gemm_row_stats then combines a row's partials (Chan's
+// pairwise update, as exact as a two-pass variance) into its mean μ and variance, and a later
+// GEMM uses them in its epilogue:
 //   X side, LN(S)·Wᵀ + b with γ folded into W at load (W' = W·diag(γ), c = W'·1, b' = b + W·β):
 //     y = (S·W'ᵀ − μ·c)/σ + b'   (x_stats, fold_c; the layer's bias holds b')
 //   residual side, R = LN(S) = (S − μ)/σ·γ + β from S's raw rows (r_stats, r_gamma, r_beta).
+// The statistics buffer holds [M][2] (μ, variance) first, then the partials [M][panels][2]
+// (stats_out points at the start; the GEMM writes past the M rows' finals). Combining the
+// partials once per row, not in every work-item that reads the row (48 of them at N = 1536 on
+// AVX2's 16-column panels), took it from 4.3 % of a model run's samples (perf) to ~0.
 // So LN(S) is never written: no LayerNorm launch and no pass over the rows. The X side's
 // subtraction of μ·c loses digits as |μ|/σ grows (2.3e-6 relative against a float64 reference
 // at |μ| ≈ 2σ in the op harness, against ~1e-6 for the unfolded path).
 
-// (μ, 1/σ) of a row of `len` values from its per-panel partials; eight panels per vector when
-// the row is whole panels in groups of eight (d_model = 512 at either panel width), the
-// combination every item repeats for its rows.
-float2 gemm_ln_stats(__global const float* stats, const int row, const int len, const float eps) {
-  const int parts = (len + GEMM_PW - 1) / GEMM_PW;
-  const __global float* s = stats + (size_t)row * parts * 2;
-  if (len == parts * GEMM_PW && parts % 8 == 0) {
+// (μ, 1/σ) of a row from its final statistics.
+float2 gemm_ln_stats(__global const float* stats, const int row, const float eps) {
+  const float2 s = vload2(row, stats);
+  return (float2)(s.x, 1.0f / sqrt(s.y + eps));
+}
+
+// A row's (μ, variance) over its N values from its per-panel partials; eight panels per vector
+// when the row is whole panels in groups of eight (d_model = 512 at either panel width).
+__kernel void gemm_row_stats(const int M, const int N, __global float* stats) {
+  const int row = get_global_id(0);
+  if (row >= M) return;
+  const int parts = (N + GEMM_PW - 1) / GEMM_PW;
+  const __global float* s = stats + 2 * (size_t)M + (size_t)row * parts * 2;
+  float mean, m2;
+  if (N == parts * GEMM_PW && parts % 8 == 0) {
     float8 sum = 0.0f;
     for (int p = 0; p < parts; p += 8) sum += vload16(0, s + 2 * p).even;  // (mean, M2) pairs
-    const float mean = vec8_hsum(sum) / (float)parts;
-    float8 spread = 0.0f, m2 = 0.0f;
+    mean = vec8_hsum(sum) / (float)parts;
+    float8 spread = 0.0f, part_m2 = 0.0f;
     for (int p = 0; p < parts; p += 8) {
       const float16 pm = vload16(0, s + 2 * p);
       const float8 d = pm.even - mean;
       spread = fma(d, d, spread);
-      m2 += pm.odd;
+      part_m2 += pm.odd;
     }
-    const float total = fma((float)GEMM_PW, vec8_hsum(spread), vec8_hsum(m2));
-    return (float2)(mean, 1.0f / sqrt(total / (float)len + eps));
+    m2 = fma((float)GEMM_PW, vec8_hsum(spread), vec8_hsum(part_m2));
+  } else {
+    float total = 0.0f;
+    for (int p = 0; p < parts; ++p) total += s[2 * p] * (float)min(GEMM_PW, N - p * GEMM_PW);
+    mean = total / (float)N;
+    m2 = 0.0f;
+    for (int p = 0; p < parts; ++p) {
+      const float d = s[2 * p] - mean;
+      m2 += fma((float)min(GEMM_PW, N - p * GEMM_PW) * d, d, s[2 * p + 1]);
+    }
   }
-  float total = 0.0f;
-  for (int p = 0; p < parts; ++p) total += s[2 * p] * (float)min(GEMM_PW, len - p * GEMM_PW);
-  const float mean = total / (float)len;
-  float m2 = 0.0f;
-  for (int p = 0; p < parts; ++p) {
-    const float d = s[2 * p] - mean;
-    m2 += fma((float)min(GEMM_PW, len - p * GEMM_PW) * d, d, s[2 * p + 1]);
-  }
-  return (float2)(mean, 1.0f / sqrt(m2 / (float)len + eps));
+  vstore2((float2)(mean, m2 / (float)N), row, stats);
 }
 
 // One finished row segment [n0, n0 + GEMM_PW) of `row`, or its part below N: the X-side
 // LayerNorm (x_ln = (μ, 1/σ) of the row's X, when fold_c), bias, activation, the residual (its
-// own LayerNorm r_ln when r_gamma), and the segment's partial statistics when stats_out.
-// fold_c, r_gamma (with r_beta) and stats_out may be null.
-void gemm_cpu_store_row(float16* acc, const int row, const int n0, const int N,
-                        __global const float* bias, __global const float* fold_c,
-                        __global const float* r_gamma, __global const float* r_beta,
-                        __global float* stats_out, __global float* Y, const int y_off,
-                        const int ldy, __global const float* R, const int r_off, const int ldr,
-                        const int act, const float2 x_ln, const float2 r_ln) {
+// own LayerNorm r_ln when r_gamma), and the segment's partial statistics when stats_part (the
+// partials' part of the statistics buffer). fold_c, r_gamma (with r_beta) and stats_part may be
+// null.
+// Inlined: called out of line, the accumulators went through the stack.
+inline __attribute__((always_inline)) void gemm_cpu_store_row(
+    float16* acc, const int row, const int n0, const int N, __global const float* bias,
+    __global const float* fold_c, __global const float* r_gamma, __global const float* r_beta,
+    __global float* stats_part, __global float* Y, const int y_off, const int ldy,
+    __global const float* R, const int r_off, const int ldr, const int act, const float2 x_ln,
+    const float2 r_ln) {
   __global float* y = Y + y_off + (size_t)row * ldy + n0;
   const __global float* r = R ? R + r_off + (size_t)row * ldr + n0 : 0;
   const bool full = n0 + GEMM_PW <= N;
@@ -113,7 +137,7 @@ void gemm_cpu_store_row(float16* acc, const int row, const int n0, const int N,
       v[j] += rv;
     }
   }
-  if (stats_out) {
+  if (stats_part) {
     // Mean and M2 of the segment's n_valid columns: in vectors for a whole panel, else through t.
     float mean, m2 = 0.0f;
     if (full) {
@@ -136,7 +160,7 @@ void gemm_cpu_store_row(float16* acc, const int row, const int n0, const int N,
       for (int q = 0; q < n_valid; ++q) m2 = fma(t[q] - mean, t[q] - mean, m2);
     }
     const int parts = (N + GEMM_PW - 1) / GEMM_PW;
-    __global float* st = stats_out + ((size_t)row * parts + n0 / GEMM_PW) * 2;
+    __global float* st = stats_part + ((size_t)row * parts + n0 / GEMM_PW) * 2;
     st[0] = mean;
     st[1] = m2;
   }
@@ -151,8 +175,8 @@ void gemm_cpu_store_row(float16* acc, const int row, const int n0, const int N,
 }
 
 // Work-item (i, j): panels [i·panels_per_item, …) × rows [j·rows_per_item, …), row block by row
-// block, each against every panel of the item. x_stats / r_stats: the partial statistics of X's
-// and R's rows (see above), or null.
+// block, each against every panel of the item. x_stats / r_stats: the statistics of X's and R's
+// rows (see above), or null; stats_out: Y's, whose partials this writes.
 __kernel void gemm_cpu(const int M, const int N, const int K, __global const float* X,
                        const int x_off, const int ldx, __global const float* Wp,
                        __global const float* bias, __global float* Y, const int y_off,
@@ -168,6 +192,7 @@ __kernel void gemm_cpu(const int M, const int N, const int K, __global const flo
   const int m_end = min(m_begin + rows_per_item, M);
   const __global float* fold = x_stats ? fold_c : 0;
   const __global float* gamma = r_stats ? r_gamma : 0;
+  __global float* stats_part = stats_out ? stats_out + 2 * (size_t)M : 0;
   for (int m0 = m_begin; m0 < m_end; m0 += GEMM_MR) {
     const __global float* x = X + x_off + (size_t)m0 * ldx;
     int row_off[GEMM_MR];  // rows past M read the last row again (computed, never stored)
@@ -176,12 +201,25 @@ __kernel void gemm_cpu(const int M, const int N, const int K, __global const flo
     for (int i = 0; i < GEMM_MR; ++i) {
       const int row = min(m0 + i, M - 1);
       row_off[i] = (row - m0) * ldx;
-      x_ln[i] = x_stats ? gemm_ln_stats(x_stats, row, K, eps) : (float2)(0.0f, 1.0f);
-      r_ln[i] = r_stats ? gemm_ln_stats(r_stats, row, N, eps) : (float2)(0.0f, 1.0f);
+      x_ln[i] = x_stats ? gemm_ln_stats(x_stats, row, eps) : (float2)(0.0f, 1.0f);
+      r_ln[i] = r_stats ? gemm_ln_stats(r_stats, row, eps) : (float2)(0.0f, 1.0f);
     }
     for (int p = p_begin; p < p_end; ++p) {
       const int n0 = p * GEMM_PW;
       const __global float* w_panel = Wp + (size_t)p * K * GEMM_PW;
+      // The tile's Y and residual lines, fetched while its K loop runs: the item's walk down
+      // its panels gives the prefetchers no stream to follow there, and the epilogue's first
+      // touch of R stalled on memory (a fifth of the epilogue's samples). 3-10 % faster at the
+      // model's shapes, with the epilogue inlined (interleaved launches, Zen 3 AVX2).
+#pragma unroll
+      for (int i = 0; i < GEMM_MR; ++i) {
+        const size_t row = min(m0 + i, M - 1);
+#pragma unroll
+        for (int j = 0; j < GEMM_NV; ++j) {
+          GEMM_PREFETCH(Y + y_off + row * ldy + n0 + 16 * j, 1);
+          if (R) GEMM_PREFETCH(R + r_off + row * ldr + n0 + 16 * j, 0);
+        }
+      }
       float16 acc[GEMM_MR][GEMM_NV];
 #pragma unroll
       for (int i = 0; i < GEMM_MR; ++i)
@@ -204,8 +242,8 @@ __kernel void gemm_cpu(const int M, const int N, const int K, __global const flo
 #pragma unroll
       for (int i = 0; i < GEMM_MR; ++i)
         if (m0 + i < m_end)
-          gemm_cpu_store_row(acc[i], m0 + i, n0, N, bias, fold, gamma, r_beta, stats_out, Y,
-                             y_off, ldy, R, r_off, ldr, act, x_ln[i], r_ln[i]);
+          gemm_cpu_store_row(acc[i], m0 + i, n0, N, bias, fold, gamma, r_beta, stats_part, Y, y_off,
+                             ldy, R, r_off, ldr, act, x_ln[i], r_ln[i]);
     }
   }
 }

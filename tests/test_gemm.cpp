@@ -1,6 +1,7 @@
 // The linear-layer API around the GEMM kernels: tuning cache, forced variants, validation.
 // (Numerical agreement of every variant and shape is the harness table's job: test_ops.cpp.)
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -248,4 +249,28 @@ TEST_CASE("the cpu panels follow the vector registers unless a width is asked fo
   o.variant = ops::GemmVariant::tiled;
   CHECK_THROWS_WITH(ops::prepare_linear(ctx, W.data(), nullptr, kN, kK, o),
                     Catch::Contains("needs variant cpu"));
+}
+
+TEST_CASE("rows a linear reads as X are padded off 4 KiB strides, and read the same padded",
+          "[gemm]") {
+  CHECK(ops::gemm_x_ld(1024) == 1040);  // 4 KiB rows: one cache line more
+  CHECK(ops::gemm_x_ld(2048) == 2064);
+  for (int width : {1, 337, 512, 1000, 1040, 1536}) CHECK(ops::gemm_x_ld(width) == width);
+
+  // K as FF2's: X dense and X at the padded stride give the same Y, bit for bit.
+  auto& ctx = test::context();
+  const int M = 13, N = 40, K = 1024, ld = ops::gemm_x_ld(K);
+  const auto W = ops::random_floats(std::size_t(N) * K, 3), b = ops::random_floats(N, 4);
+  const auto x = ops::random_floats(std::size_t(M) * K, 5);
+  std::vector<float> padded(std::size_t(M) * ld, std::nanf(""));  // the pad must never be read
+  for (int r = 0; r < M; ++r) std::copy_n(&x[std::size_t(r) * K], K, &padded[std::size_t(r) * ld]);
+  const ops::PackedLinear layer = ops::prepare_linear(ctx, W.data(), b.data(), N, K);
+  const cl::Buffer xd = ctx.upload(x), xp = ctx.upload(padded), yd = ctx.alloc(M * N * 4),
+                   yp = ctx.alloc(M * N * 4);
+  ops::linear(ctx, layer, xd, yd, M);
+  ops::LinearArgs a = ops::LinearArgs::dense(M, xp, yp);
+  a.x.ld = ld;
+  ops::linear(ctx, layer, a);
+  const auto dense = ctx.download<float>(yd, M * N), strided = ctx.download<float>(yp, M * N);
+  CHECK(dense == strided);
 }

@@ -124,7 +124,8 @@ Workspace Denoiser::workspace(int B, int N) const {
   ws.qkv = floats(ctx_, rows * 3 * cfg.d_model);
   ws.attn = floats(ctx_, rows * cfg.d_model);
   ws.sum = floats(ctx_, rows * cfg.d_model);
-  ws.ff = floats(ctx_, rows * cfg.d_ff);
+  ws.ff_ld = ops::gemm_x_ld(cfg.d_ff);
+  ws.ff = floats(ctx_, rows * ws.ff_ld);
   ws.x0 = floats(ctx_, rows * cfg.feature_dim);
   if (weights_.layernorms_folded) {
     const std::size_t stats =
@@ -179,8 +180,11 @@ void Denoiser::encoder(int M, const ops::AttentionArgs& attn, Workspace& ws) con
     ops::linear(ctx_, layer.out_proj, out_proj);
     ops::layernorm(ctx_, ws.sum, layer.norm1_weight, layer.norm1_bias, ws.seq, M, D,
                    cfg.layer_norm_eps);
-    ops::linear(ctx_, layer.linear1, dense(M, ws.seq, ws.ff, ops::Activation::gelu));
+    ops::LinearArgs ff_in = dense(M, ws.seq, ws.ff, ops::Activation::gelu);
+    ff_in.y.ld = ws.ff_ld;
+    ops::linear(ctx_, layer.linear1, ff_in);
     ops::LinearArgs ff_out = dense(M, ws.ff, ws.sum);
+    ff_out.x.ld = ws.ff_ld;
     ff_out.residual.buffer = &ws.seq;
     ops::linear(ctx_, layer.linear2, ff_out);
     ops::layernorm(ctx_, ws.sum, layer.norm2_weight, layer.norm2_bias, ws.seq, M, D,
@@ -216,8 +220,10 @@ void Denoiser::encoder_folded(int M, const ops::AttentionArgs& attn, Workspace& 
     ops::linear(ctx_, layer.out_proj, out_proj);
     ops::LinearArgs ff_in = dense(M, ws.sum, ws.ff, ops::Activation::gelu);
     ff_in.x_ln = {&ws.sum_stats, nullptr, nullptr, eps};
+    ff_in.y.ld = ws.ff_ld;
     ops::linear(ctx_, layer.linear1, ff_in);
     ops::LinearArgs ff_out = dense(M, ws.ff, ws.seq);
+    ff_out.x.ld = ws.ff_ld;
     ff_out.residual.buffer = &ws.sum;
     ff_out.residual_ln = {&ws.sum_stats, &layer.norm1_weight, &layer.norm1_bias, eps};
     ff_out.stats_out = &ws.seq_stats;

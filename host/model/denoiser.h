@@ -33,7 +33,8 @@ struct Workspace {
   // With the LayerNorms folded (DeviceWeights::layernorms_folded): the row statistics of sum
   // and of seq, which then holds the second residual sum of each layer.
   cl::Buffer sum_stats, seq_stats;
-  cl::Buffer ff;  // [B·(N+1), d_ff]
+  cl::Buffer ff;  // [B·(N+1), d_ff], rows ff_ld apart (ops::gemm_x_ld: FF2 reads it as X)
+  int ff_ld = 0;
   cl::Buffer x0;  // [B·(N+1), C]: the prediction, token rows included (layout x0_layout())
   ops::RowLayout x0_layout() const { return ops::RowLayout::with_token(frames); }
 };

@@ -150,7 +150,13 @@ PackedLinear prepare_linear_after_layernorm(cl::Context& ctx, const float* W, co
 }
 
 std::size_t gemm_stats_floats(int rows, int width, int panel_width) {
-  return std::size_t(rows) * ((width + panel_width - 1) / panel_width) * 2;
+  // Each row's (μ, variance), then its per-panel partials (kernels/gemm_cpu.cl).
+  return std::size_t(rows) * (1 + (width + panel_width - 1) / panel_width) * 2;
+}
+
+int gemm_x_ld(int width) {
+  constexpr int kSetStride = 4096 / sizeof(float), kLine = 64 / sizeof(float);
+  return width % kSetStride ? width : width + kLine;
 }
 
 cl::Buffer pad_to_panels(cl::Context& ctx, const std::vector<float>& v) {

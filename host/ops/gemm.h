@@ -109,8 +109,15 @@ PackedLinear prepare_linear_after_layernorm(cl::Context& ctx, const float* W, co
 int cpu_panel_width(const cl::DeviceInfo& device);
 constexpr int kNarrowestCpuPanel = 16;
 // Floats of the statistics of `rows` rows of `width` values (LinearArgs::stats_out) for layers
-// of `panel_width` (one mean and M2 per row and panel).
+// of `panel_width`: each row's mean and variance, then one mean and M2 per row and panel.
 std::size_t gemm_stats_floats(int rows, int width, int panel_width);
+// The leading dimension (floats) for a buffer of rows of `width` floats that a linear reads as
+// X: width, plus one cache line where a row is a multiple of 4 KiB. Rows 4 KiB apart map to one
+// L1 set, so the 6 rows gemm_cpu.cl broadcasts from per k step shared a set with each other and
+// with the W stream, and were evicted before their next use: at K = 1024 (FF2 of the paper
+// config) the padded rows ran 8.8 % faster on a Zen 3 host (AVX2), best of 40 launches each;
+// at K = 512 (2 KiB rows, three to a set) padding changed nothing.
+int gemm_x_ld(int width);
 // v zero-padded to whole panels of any width: what the epilogue's vector loads of γ and β read.
 cl::Buffer pad_to_panels(cl::Context& ctx, const std::vector<float>& v);
 

@@ -12,6 +12,15 @@ namespace sigcl::ops::detail {
 namespace {
 
 constexpr int kCpuRows = 6;  // GEMM_MR: rows per register tile
+// Rows per work-group of gemm_row_stats: 25 groups at M = 1576, 4 at one window's 197 rows.
+constexpr int kRowStatsItems = 64;
+
+// gemm_cpu.cl's build for a layer's panel width on this device.
+std::string cpu_options(const cl::DeviceInfo& device, const PackedLinear& layer) {
+  return "-DGEMM_MR=" + std::to_string(kCpuRows) +
+         " -DGEMM_NV=" + std::to_string(layer.panel_width / 16) +
+         " -DGEMM_SW_PREFETCH=" + std::to_string(int(device.is_cpu() && !device.is_simulator()));
+}
 
 // Leading dimensions resolved (0 = dense) and the residual's buffer or a null handle.
 struct Views {
@@ -75,9 +84,7 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
   const int panels = (layer.N + layer.panel_width - 1) / layer.panel_width;
   const std::size_t gx = (panels + b.panels_per_item - 1) / b.panels_per_item;
   const std::size_t gy = (a.M + b.rows_per_item - 1) / b.rows_per_item;
-  cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu",
-                                    "-DGEMM_MR=" + std::to_string(kCpuRows) +
-                                        " -DGEMM_NV=" + std::to_string(layer.panel_width / 16));
+  cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu", cpu_options(ctx.device(), layer));
   auto mem = [](const cl::Buffer* b) { return b ? b->get() : cl_mem(nullptr); };
   k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.panels, layer.bias, v.y, v.y_off, v.ldy,
          v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item, mem(a.x_ln.stats),
@@ -85,6 +92,13 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
          mem(a.residual_ln.gamma), mem(a.residual_ln.beta), mem(a.stats_out),
          a.x_ln.stats ? a.x_ln.eps : a.residual_ln.eps);
   ctx.launch(k, cl::Range(gx, gy), cl::Range(1, 1), profile_label(ctx, "gemm_cpu", layer, a));
+  if (a.stats_out) {
+    // Every row's partials combined once, for all the GEMMs that read a LayerNorm of Y.
+    cl::Kernel& finish =
+        ctx.cached_kernel("gemm_cpu.cl", "gemm_row_stats", cpu_options(ctx.device(), layer));
+    finish.args(a.M, layer.N, *a.stats_out);
+    ctx.launch(finish, cl::Range(std::size_t(a.M)), cl::Range(kRowStatsItems), "gemm_row_stats");
+  }
 }
 
 void launch_gemm_tiled(cl::Context& ctx, const PackedLinear& layer, const LinearArgs& a) {

@@ -80,7 +80,7 @@ BatchFootprint batch_footprint(const model_io::Config& c, int windows, int steps
   t.alloc(rows * c.d_motion * kFloat);
   for (int i = 0; i < 3; ++i) t.alloc(rows1 * d * kFloat);  // seq, attn, sum
   t.alloc(rows1 * 3 * d * kFloat);
-  t.alloc(rows1 * c.d_ff * kFloat);
+  t.alloc(rows1 * ops::gemm_x_ld(c.d_ff) * kFloat);  // ff, rows padded
   t.alloc(rows1 * C * kFloat);
   // The row statistics of the folded LayerNorms (CPU devices; counted everywhere: a bound).
   for (int i = 0; i < 2; ++i)
