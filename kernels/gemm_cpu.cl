@@ -209,7 +209,7 @@ __kernel void gemm_cpu(const int M, const int N, const int K, __global const flo
       const __global float* w_panel = Wp + (size_t)p * K * GEMM_PW;
       // The tile's Y and residual lines, fetched while its K loop runs: the item's walk down
       // its panels gives the prefetchers no stream to follow there, and the epilogue's first
-      // touch of R stalled on memory (a fifth of the epilogue's samples). 3-10 % faster at the
+      // touch of R stalled on memory (a fifth of the epilogue's samples). 1-11 % faster at the
       // model's shapes, with the epilogue inlined (interleaved launches, Zen 3 AVX2).
 #pragma unroll
       for (int i = 0; i < GEMM_MR; ++i) {
