@@ -48,21 +48,31 @@ struct CpuBlocking {
   int rows_per_item, panels_per_item;
 };
 
-// Every row and two panels per work-item (gemm_cpu.cl): each panel is read from memory once per
-// launch and each row block's X slice serves two panels from L1. Measured on 2 cores at the
-// model's shapes: two panels ~3–5 % faster than one, three slower (too few items to balance);
-// splitting the rows into groups of 96 or 384 at M = 1576, up to 1.7× slower at N = 512. So a
-// layer with fewer than 4 panels per compute unit gets one panel per item, and rows are split
-// only when that still leaves fewer than 2 items per compute unit. With AVX2's 16-column panels
-// two per item stay best: four or eight (the same 64 or 128 columns as before) measured 5–9 %
-// slower over interleaved model runs at 1 and 8 windows.
+// Two panels per work-item (gemm_cpu.cl): each row block's X slice serves two panels from L1.
+// Measured on 2 cores at the model's shapes: two panels ~3–5 % faster than one, three slower
+// (too few items to balance). So a layer with fewer than 4 panels per compute unit gets one
+// panel per item.
+// Rows: with AVX-512's 64-column panels every row goes to each item (each panel read from
+// memory once per launch; groups of 96 or 384 rows at M = 1576 measured up to 1.7× slower at
+// N = 512), split only when that leaves fewer than 2 items per compute unit. With AVX2's
+// 16-column panels, at most kNarrowRowBlocks row blocks per item: tens of items per launch
+// where there were 16–48, and PoCL's scheduler, which hands a thread up to half of the
+// remaining work-groups at once, then balances the two cores (one interleaved process, Zen 3:
+// whole denoiser calls 1.02× at 1 window, 1.10× at 2, 1.16× at 8; single GEMMs at M = 1576
+// 1.07–1.12×, at M = 197 0.98–1.03×; 2, 3 and 8 row blocks gave 1.04–1.11× at M = 1576).
+// With 4 or 8 panels per item instead of two, AVX2 measured 5–9 % slower over interleaved
+// model runs at 1 and 8 windows.
+constexpr int kNarrowRowBlocks = 5;
+
 CpuBlocking cpu_blocking(const cl::DeviceInfo& device, int M, int N, int panel_width) {
   const int cus = int(std::max<std::uint32_t>(1, device.compute_units));
   const int row_blocks = (M + kCpuRows - 1) / kCpuRows;
   const int panels = (N + panel_width - 1) / panel_width;
   const int pp = panels >= 4 * cus ? 2 : 1;
   const int items = (panels + pp - 1) / pp;
-  const int groups = std::min(row_blocks, (2 * cus + items - 1) / items);
+  int groups = std::min(row_blocks, (2 * cus + items - 1) / items);
+  if (panel_width == 16)
+    groups = std::max(groups, (row_blocks + kNarrowRowBlocks - 1) / kNarrowRowBlocks);
   return {(row_blocks + groups - 1) / groups * kCpuRows, pp};
 }
 
