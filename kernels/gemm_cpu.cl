@@ -13,14 +13,17 @@
 // The k loop is unrolled by GEMM_KU. The unrolled loops over the private arrays leave no array
 // in memory: LLVM keeps them in registers (checked in PoCL's generated code for both tiles).
 //
-// One work-item owns rows_per_item rows × panels_per_item panels (the host gives it every row
-// and one or two panels): the item's panels (K·4·GEMM_PW bytes each, 128 KB at K = 512 and
+// One work-item owns rows_per_item rows × panels_per_item panels (the host gives it one or two
+// panels and every row, or on AVX2's narrow panels at most 30 rows: ops/gemm_launch.cpp's
+// cpu_blocking): the item's panels (K·4·GEMM_PW bytes each, 128 KB at K = 512 and
 // GEMM_PW = 64) stay in L2 while all its row blocks pass, each accumulating its full K in
 // registers, and the row block's slice of X (GEMM_MR·K floats) stays in L1 across the panels.
 // So each panel comes from memory once per launch: the earlier split into 96-row × 8-panel
 // items streamed every panel from memory once per row group, and with the weights cold (a
 // model's layers do not fit in L2) that ran the layers ~1.5× slower than a warm-cache
-// benchmark of the same shapes. (Blocking K to keep a panel slice in L1, with partial sums
+// benchmark of the same shapes. AVX2's 16-column panels (32 KB at K = 512) are read once per
+// 30 rows instead, after the first time from L3: there more work-items let PoCL balance the
+// two cores, which measured faster (the host's comment has the figures). (Blocking K to keep a panel slice in L1, with partial sums
 // through Y, measured slower on both tiles.) Rows past M are clamped on load (computed, never
 // stored) and the last panel of an odd N is stored element-wise: callers pad nothing.
 
