@@ -13,8 +13,11 @@
 //      (pre-scaled by log2(e)/√hd, so exponentials are exp2) from a private copy;
 //   2. the softmax update, lane-wise (the chunk's max taken in step 1): weights
 //      P = 2^(S − m), sums;
-//   3. O += P·V as a register tile of ATT_PQ queries × 32 head dims over the chunk's keys, from
-//      a contiguous private copy of the chunk's V tile, P broadcast; O stays in private memory.
+//   3. O += P·V over the chunk's keys, O in private memory. Where registers hold 16 floats: a
+//      register tile of ATT_PQ queries × 32 head dims from a contiguous private copy of the
+//      chunk's V tile, P broadcast. Where they hold 8 (ATT_NARROW): O transposed, queries in
+//      the lanes like the scores, a tile of ATT_PVT_DN head dims × 16 queries, V broadcast
+//      straight from its rows (no copy).
 // Both products are long register-blocked loops like gemm_cpu.cl's (measured on PoCL: P·V at
 // ~70% of the FMA peak, Q·Kᵀ ~60%). Queries past L are clamped on load and never stored; a
 // chunk's last key block clamps its key rows and its extra scores are never read.
@@ -32,12 +35,16 @@
 #define ATT_CHUNK 252  // keys per softmax chunk, a multiple of ATT_KB (one L = 197 window)
 #endif
 #define ATT_PQ 8  // queries per P·V tile (a float8 of P per key): ATT_PQ·2 accumulators
+#define ATT_PVT_DN 6  // head dims per transposed P·V tile (ATT_NARROW): 12 ymm accumulators
 #ifndef ATT_HD_MAX
 #define ATT_HD_MAX 128  // the private arrays are sized for this head dim
 #endif
 #define ATT_QB (16 * ATT_QV)
 #define ATT_ROW16 (ATT_HD_MAX / 16)  // float16 vectors per row of O
 
+#if ATT_NARROW && ATT_QV != 1
+#error "ATT_NARROW's transposed P·V holds one float16 of queries per head dim"
+#endif
 #if ATT_CHUNK % ATT_KB || ATT_HD_MAX % 16
 #error "ATT_CHUNK must be a multiple of ATT_KB and ATT_HD_MAX of 16"
 #endif
@@ -117,16 +124,30 @@ inline __attribute__((always_inline)) void att_transpose16(float16* r) {
   }
 
 // The P·V register tiles of one query tile and 32 (ATT_PV_32) or 16 (ATT_PV_16) head dims: one
-// 8 × 32 tile (16 float16 accumulators) where registers hold 16 floats, four 4 × 16 tiles (4
-// each, 8 ymm) where they hold 8 (ATT_NARROW; 16 float16 would spill AVX2's 16 registers).
-#if ATT_NARROW
-#define ATT_PV_32 \
-  { ATT_PV_TILE(1, 0, 4, 0) ATT_PV_TILE(1, 1, 4, 0) ATT_PV_TILE(1, 0, 4, 4) ATT_PV_TILE(1, 1, 4, 4) }
-#define ATT_PV_16 { ATT_PV_TILE(1, 0, 4, 0) ATT_PV_TILE(1, 0, 4, 4) }
-#else
+// 8 × 32 tile, 16 float16 accumulators.
 #define ATT_PV_32 ATT_PV_TILE(2, 0, ATT_PQ, 0)
 #define ATT_PV_16 ATT_PV_TILE(1, 0, ATT_PQ, 0)
-#endif
+
+// ATT_NARROW's P·V: oT[d] (a float16 over the item's 16 queries) = alpha·oT[d] + Σ_j V[j][d]·P[j],
+// DN head dims at a time from d0 while they fit (2·DN ymm accumulators). Its 4 × 16 form over a
+// V copy, which the wide tile uses, held 8 accumulators, two FMA latencies' worth, and the copy
+// (each V tile once per query tile) was an eighth of the kernel; reading V rows in place, 6 KB
+// apart, they alias onto two of L1's sets, so each row's line is fetched again per tile: from L2,
+// which keeps pace (interleaved launches in one process, Zen 3: the kernel 5 % faster at one
+// window, 3 % at eight; a software prefetch of the rows ahead gained 0-3 %, not kept).
+#define ATT_PVT_TILE(DN)                                                            \
+  for (; d0 + DN <= hd; d0 += DN) {                                                 \
+    float16 acc[DN];                                                                \
+    _Pragma("unroll") for (int i = 0; i < DN; ++i) acc[i] = o[d0 + i] * alpha16[0]; \
+    const __global float* vr = vbase + d0;                                          \
+    for (int j = 0; j < n; ++j) {                                                   \
+      const float16 p = (float16)(w[j], w[ATT_CHUNK + j]);                          \
+      _Pragma("unroll") for (int i = 0; i < DN; ++i)                                \
+        acc[i] = fma((float16)(vr[i]), p, acc[i]);                                  \
+      vr += ld_qkv;                                                                 \
+    }                                                                               \
+    _Pragma("unroll") for (int i = 0; i < DN; ++i) o[d0 + i] = acc[i];              \
+  }
 
 __kernel void attention(const int L, const int heads, const int hd, const float q_scale,
                         __global const float* qkv, const int qkv_off, const int ld_qkv,
@@ -143,9 +164,11 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
   float8 w[ATT_QB / ATT_PQ * ATT_CHUNK];
   // Private arrays are float16 so that whole-vector accesses are single aligned moves (PoCL
   // splits vload16/vstore16 on a float pointer into three); scalars go through float views.
-  float16 o[ATT_QB * ATT_ROW16];    // [query][d]
+  float16 o[ATT_QB * ATT_ROW16];    // [query][d]; ATT_NARROW: [d], the queries in lanes
   float16 alpha16[ATT_QV];
+#if !ATT_NARROW
   float16 vt[2 * ATT_CHUNK];        // [key][32 dims]: the V tile of the chunk
+#endif
   float* q_lanes = (float*)qT;
   float* o_lanes = (float*)o;
   float* alpha_l = (float*)alpha16;
@@ -230,11 +253,18 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
       l[v] = fma(l[v], alpha, sum);
       alpha16[v] = alpha;
     }
+    const __global float* vbase = base + (size_t)c0 * ld_qkv + 2 * D;
+#if ATT_NARROW
+    // 3. O = alpha·O + P·V, transposed.
+    int d0 = 0;
+    ATT_PVT_TILE(ATT_PVT_DN)
+    ATT_PVT_TILE(2)
+    ATT_PVT_TILE(1)
+#else
     // 3. O = alpha·O + P·V, 32 head dims at a time (then 16, then single columns). Each V tile
     //    (n keys × 32 dims) is first copied to contiguous private memory: read in place, its
     //    rows sit ld_qkv apart — 6 KB for the paper model, a multiple of 2 KB, which maps a
     //    column tile onto 4 of L1's 64 sets. Query tiles wholly past L are skipped.
-    const __global float* vbase = base + (size_t)c0 * ld_qkv + 2 * D;
     const int valid = min(ATT_QB, L - q0);
     int d0 = 0;
     for (; d0 + 32 <= hd; d0 += 32) {
@@ -257,17 +287,34 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
                     vbase[(size_t)j * ld_qkv + d0], acc);
         o_lanes[i * ATT_HD_MAX + d0] = acc;
       }
+#endif
   }
 
   // out = O / l, row by row.
 #pragma unroll
   for (int v = 0; v < ATT_QV; ++v) alpha16[v] = 1.0f / l[v];
   const int rows = min(ATT_QB, L - q0);
-  for (int i = 0; i < rows; ++i) {
-    __global float* dst = out + out_off + (size_t)(b * L + q0 + i) * ld_out + h * hd;
+  __global float* dst = out + out_off + (size_t)(b * L + q0) * ld_out + h * hd;
+#if ATT_NARROW
+  // Back to [query][d]: whole 16 × 16 blocks transposed in registers, then single dims.
+  int d = 0;
+  for (; d + 16 <= hd; d += 16) {
+    float16 r[16];
+#pragma unroll
+    for (int c = 0; c < 16; ++c) r[c] = o[d + c] * alpha16[0];
+    att_transpose16(r);
+    for (int i = 0; i < rows; ++i) vec16_put(r[i], dst + (size_t)i * ld_out + d);
+  }
+  for (; d < hd; ++d) {
+    const float16 r = o[d] * alpha16[0];
+    for (int i = 0; i < rows; ++i) dst[(size_t)i * ld_out + d] = ((const float*)&r)[i];
+  }
+#else
+  for (int i = 0; i < rows; ++i, dst += ld_out) {
     const float r = alpha_l[i];
     int d = 0;
     for (; d + 16 <= hd; d += 16) vec16_put(o[i * ATT_ROW16 + d / 16] * r, dst + d);
     for (; d < hd; ++d) dst[d] = o_lanes[i * ATT_HD_MAX + d] * r;
   }
+#endif
 }
