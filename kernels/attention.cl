@@ -36,6 +36,16 @@
 #endif
 #define ATT_PQ 8  // queries per P·V tile (a float8 of P per key): ATT_PQ·2 accumulators
 #define ATT_PVT_DN 6  // head dims per transposed P·V tile (ATT_NARROW): 12 ymm accumulators
+// ATT_NARROW's long loops unrolled: the scores' head-dim loop by 4, the transposed P·V's key
+// loop by 2 (9 % and 7 % faster kernels, together 10 % at one window and 8 % at eight; the wide
+// tiles keep their loops as measured on AVX-512).
+#if ATT_NARROW
+#define ATT_UNROLL_QK _Pragma("unroll 4")
+#define ATT_UNROLL_PV _Pragma("unroll 2")
+#else
+#define ATT_UNROLL_QK
+#define ATT_UNROLL_PV
+#endif
 #ifndef ATT_HD_MAX
 #define ATT_HD_MAX 128  // the private arrays are sized for this head dim
 #endif
@@ -140,6 +150,7 @@ inline __attribute__((always_inline)) void att_transpose16(float16* r) {
     float16 acc[DN];                                                                \
     _Pragma("unroll") for (int i = 0; i < DN; ++i) acc[i] = o[d0 + i] * alpha16[0]; \
     const __global float* vr = vbase + d0;                                          \
+    ATT_UNROLL_PV                                                                   \
     for (int j = 0; j < n; ++j) {                                                   \
       const float16 p = (float16)(w[j], w[ATT_CHUNK + j]);                          \
       _Pragma("unroll") for (int i = 0; i < DN; ++i)                                \
@@ -215,6 +226,7 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
       for (int j = 0; j < ATT_KB; ++j)
 #pragma unroll
         for (int v = 0; v < ATT_QV; ++v) acc[j][v] = 0.0f;
+      ATT_UNROLL_QK
       for (int d = 0; d < hd; ++d) {
         float16 q[ATT_QV];
 #pragma unroll

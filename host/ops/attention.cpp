@@ -15,7 +15,7 @@ namespace {
 // ATT_NARROW (a quarter) where they hold fewer; queries per work-item, its ATT_QB, follow.
 bool narrow_tiles(const cl::DeviceInfo& device) { return !device.wide_vectors(); }
 int queries_per_item(const cl::DeviceInfo& device) { return narrow_tiles(device) ? 16 : 32; }
-constexpr const char* kTuningVersion = "attention.v3";  // bump when a kernel changes
+constexpr const char* kTuningVersion = "attention.v4";  // bump when a kernel changes
 
 // Keys per local tile of attention_group: K and V tiles of 8 KB each at any head dim ≤ 64
 // (32 keys), 16 keys at 128; halved until they fit the device's local memory.
