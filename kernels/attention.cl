@@ -38,7 +38,7 @@
 #define ATT_PVT_DN 6  // head dims per transposed P·V tile (ATT_NARROW): 12 ymm accumulators
 // ATT_NARROW's long loops unrolled: the scores' head-dim loop by 4, the transposed P·V's key
 // loop by 2 (9 % and 7 % faster kernels, together 10 % at one window and 8 % at eight; the wide
-// tiles keep their loops as measured on AVX-512).
+// tiles keep their loops: unrolling them was not measured on AVX-512).
 #if ATT_NARROW
 #define ATT_UNROLL_QK _Pragma("unroll 4")
 #define ATT_UNROLL_PV _Pragma("unroll 2")
@@ -140,11 +140,12 @@ inline __attribute__((always_inline)) void att_transpose16(float16* r) {
 
 // ATT_NARROW's P·V: oT[d] (a float16 over the item's 16 queries) = alpha·oT[d] + Σ_j V[j][d]·P[j],
 // DN head dims at a time from d0 while they fit (2·DN ymm accumulators). Its 4 × 16 form over a
-// V copy, which the wide tile uses, held 8 accumulators, two FMA latencies' worth, and the copy
-// (each V tile once per query tile) was an eighth of the kernel; reading V rows in place, 6 KB
-// apart, they alias onto two of L1's sets, so each row's line is fetched again per tile: from L2,
-// which keeps pace (interleaved launches in one process, Zen 3: the kernel 5 % faster at one
-// window, 3 % at eight; a software prefetch of the rows ahead gained 0-3 %, not kept).
+// V copy, which the wide tile uses, held 8 accumulators, just enough to cover two FMA pipes'
+// latency, and the copy (each V tile once per query tile) was a seventh of the kernel. Read in
+// place, V rows 6 KB apart alias onto two of L1's sets, so each row's line is fetched again per
+// tile: from L2, which keeps pace (interleaved launches in one process, Zen 3: the kernel 5 %
+// faster at one window, 3 % at eight; a software prefetch of the rows ahead gained 0-3 %, not
+// kept).
 #define ATT_PVT_TILE(DN)                                                            \
   for (; d0 + DN <= hd; d0 += DN) {                                                 \
     float16 acc[DN];                                                                \
@@ -317,10 +318,8 @@ __kernel void attention(const int L, const int heads, const int hd, const float 
     att_transpose16(r);
     for (int i = 0; i < rows; ++i) vec16_put(r[i], dst + (size_t)i * ld_out + d);
   }
-  for (; d < hd; ++d) {
-    const float16 r = o[d] * alpha16[0];
-    for (int i = 0; i < rows; ++i) dst[(size_t)i * ld_out + d] = ((const float*)&r)[i];
-  }
+  for (; d < hd; ++d)
+    for (int i = 0; i < rows; ++i) dst[(size_t)i * ld_out + d] = o_lanes[d * ATT_QB + i] * alpha_l[i];
 #else
   for (int i = 0; i < rows; ++i, dst += ld_out) {
     const float r = alpha_l[i];
