@@ -23,8 +23,15 @@
 // model's layers do not fit in L2) that ran the layers ~1.5× slower than a warm-cache
 // benchmark of the same shapes. AVX2's 16-column panels (32 KB at K = 512) are read once per
 // 30 rows instead, after the first time from L3: there more work-items let PoCL balance the
-// two cores, which measured faster (the host's comment has the figures). (Blocking K to keep a panel slice in L1, with partial sums
-// through Y, measured slower on both tiles.) Rows past M are clamped on load (computed, never
+// two cores, which measured faster (the host's comment has the figures). With few rows (at most
+// ops/gemm_launch.cpp's kRowsFirstMaxRows) the host builds GEMM_ROWS_FIRST: the items go row
+// group fastest, so one thread takes a panel pair's row groups in turn, the first reading the
+// pair from memory and the others from L2, and while they run each prefetches its share of the
+// next pair. Otherwise the first row group's pass over every panel waits on memory, a seventh
+// of the work at one window's 197 rows (leaving every layer's weights in cache made the model
+// 6 % faster). With many rows the panel-fastest order stays: X no longer fits in L2 and the six
+// rows a tile broadcasts from stream worse from L3 than W's panels. (Blocking K to keep a panel
+// slice in L1, with partial sums through Y, measured slower on both tiles.) Rows past M are clamped on load (computed, never
 // stored) and the last panel of an odd N is stored element-wise: callers pad nothing.
 
 #ifndef GEMM_MR
@@ -36,6 +43,10 @@
 #ifndef GEMM_KU
 #define GEMM_KU 4
 #endif
+#ifndef GEMM_ROWS_FIRST
+#define GEMM_ROWS_FIRST 0
+#endif
+#define GEMM_PF_KSTEP 32  // k steps between two prefetches of the next pair's lines
 #define GEMM_PW (16 * GEMM_NV)
 
 // A software prefetch of the cache line at p (rw: 1 for a line about to be written). The host
@@ -44,8 +55,10 @@
 // llvm.prefetch"); OpenCL's own prefetch() compiles to nothing on PoCL 3.1. Elsewhere a no-op.
 #if GEMM_SW_PREFETCH
 #define GEMM_PREFETCH(p, rw) __builtin_prefetch((p), (rw), 3)
+#define GEMM_PREFETCH_AHEAD(p) __builtin_prefetch((p), 0, 1)  // wanted later: the outer caches
 #else
 #define GEMM_PREFETCH(p, rw)
+#define GEMM_PREFETCH_AHEAD(p)
 #endif
 
 #if GEMM_MR * GEMM_NV + GEMM_NV > 30
@@ -178,7 +191,8 @@ inline __attribute__((always_inline)) void gemm_cpu_store_row(
 }
 
 // Work-item (i, j): panels [i·panels_per_item, …) × rows [j·rows_per_item, …), row block by row
-// block, each against every panel of the item. x_stats / r_stats: the statistics of X's and R's
+// block, each against every panel of the item; the launch is one-dimensional, i fastest, or j
+// with GEMM_ROWS_FIRST. x_stats / r_stats: the statistics of X's and R's
 // rows (see above), or null; stats_out: Y's, whose partials this writes.
 __kernel void gemm_cpu(const int M, const int N, const int K, __global const float* X,
                        const int x_off, const int ldx, __global const float* Wp,
@@ -189,10 +203,31 @@ __kernel void gemm_cpu(const int M, const int N, const int K, __global const flo
                        __global const float* r_stats, __global const float* r_gamma,
                        __global const float* r_beta, __global float* stats_out, const float eps) {
   const int panels = (N + GEMM_PW - 1) / GEMM_PW;
-  const int p_begin = get_global_id(0) * panels_per_item;
+  const int item = get_global_id(0);
+#if GEMM_ROWS_FIRST
+  const int row_groups = (M + rows_per_item - 1) / rows_per_item;
+  const int item_p = item / row_groups, item_m = item - item_p * row_groups;
+#else
+  const int pairs = (panels + panels_per_item - 1) / panels_per_item;
+  const int item_m = item / pairs, item_p = item - item_m * pairs;
+#endif
+  const int p_begin = item_p * panels_per_item;
   const int p_end = min(p_begin + panels_per_item, panels);
-  const int m_begin = get_global_id(1) * rows_per_item;
+  const int m_begin = item_m * rows_per_item;
   const int m_end = min(m_begin + rows_per_item, M);
+#if GEMM_ROWS_FIRST
+  // This item's share of the next panel group's cache lines, one every GEMM_PF_KSTEP k steps.
+  const size_t next_lines =
+      (size_t)(min(p_end + panels_per_item, panels) - p_end) * K * (GEMM_PW / 16);
+  const size_t share = (next_lines + row_groups - 1) / row_groups;
+  const int k_chunks = (K + GEMM_PF_KSTEP - 1) / GEMM_PF_KSTEP;
+  const size_t chunks = (size_t)((m_end - m_begin + GEMM_MR - 1) / GEMM_MR) *
+                        (p_end - p_begin) * k_chunks;
+  const size_t pf_each = (share + chunks - 1) / max(chunks, (size_t)1);
+  size_t pf_line = item_m * share;
+  const size_t pf_end = min(pf_line + share, next_lines);
+  const __global float* next_w = Wp + (size_t)p_end * K * GEMM_PW;
+#endif
   const __global float* fold = x_stats ? fold_c : 0;
   const __global float* gamma = r_stats ? r_gamma : 0;
   __global float* stats_part = stats_out ? stats_out + 2 * (size_t)M : 0;
@@ -229,17 +264,27 @@ __kernel void gemm_cpu(const int M, const int N, const int K, __global const flo
 #pragma unroll
         for (int j = 0; j < GEMM_NV; ++j) acc[i][j] = 0.0f;
       const __global float* w = w_panel;
+#if GEMM_ROWS_FIRST
+      for (int k0 = 0; k0 < K; k0 += GEMM_PF_KSTEP) {
+        for (size_t q = 0; q < pf_each && pf_line < pf_end; ++q, ++pf_line)
+          GEMM_PREFETCH_AHEAD(next_w + 16 * pf_line);
+        const int k_end = min(k0 + GEMM_PF_KSTEP, K);
+#else
+      {
+        const int k0 = 0, k_end = K;
+#endif
 #pragma unroll GEMM_KU
-      for (int k = 0; k < K; ++k) {
-        float16 wv[GEMM_NV];
+        for (int k = k0; k < k_end; ++k) {
+          float16 wv[GEMM_NV];
 #pragma unroll
-        for (int j = 0; j < GEMM_NV; ++j) wv[j] = vload16(j, w);
-        w += GEMM_PW;
+          for (int j = 0; j < GEMM_NV; ++j) wv[j] = vload16(j, w);
+          w += GEMM_PW;
 #pragma unroll
-        for (int i = 0; i < GEMM_MR; ++i) {
-          const float16 xb = (float16)(x[row_off[i] + k]);
+          for (int i = 0; i < GEMM_MR; ++i) {
+            const float16 xb = (float16)(x[row_off[i] + k]);
 #pragma unroll
-          for (int j = 0; j < GEMM_NV; ++j) acc[i][j] = fma(xb, wv[j], acc[i][j]);
+            for (int j = 0; j < GEMM_NV; ++j) acc[i][j] = fma(xb, wv[j], acc[i][j]);
+          }
         }
       }
 #pragma unroll

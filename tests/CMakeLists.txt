@@ -59,6 +59,11 @@ add_test(NAME compare_round_order
          COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
                  ${CMAKE_SOURCE_DIR}/bench/tests/test_round_order.py)
 set_tests_properties(compare_round_order PROPERTIES ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+# bench/omission.py's patch still applies to the engine it measures (git apply works outside a
+# repository too).
+add_test(NAME omission_patch_applies
+         COMMAND git apply --check ${CMAKE_SOURCE_DIR}/bench/omission.patch
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 # tools/train.py on the synthetic set of tools/training/make_synthetic.py, one entry per case.
 foreach(case loss finetune resume bad-data)
   add_test(NAME training.${case}

@@ -15,11 +15,23 @@ constexpr int kCpuRows = 6;  // GEMM_MR: rows per register tile
 // Rows per work-group of gemm_row_stats: 25 groups at M = 1576, 4 at one window's 197 rows.
 constexpr int kRowStatsItems = 64;
 
-// gemm_cpu.cl's build for a layer's panel width on this device.
-std::string cpu_options(const cl::DeviceInfo& device, const PackedLinear& layer) {
+// Launches of at most this many rows on AVX2's 16-column panels go row group fastest
+// (gemm_cpu.cl's GEMM_ROWS_FIRST), prefetching the next panel pair. Interleaved model runs on
+// Zen 3 (the median of 6-8 per-round ratios, rows first / panels first): 0.936× at 1 window
+// (197 rows), 0.960× at 2 (394), 1.015× at 4 (788), 1.045× at 8 (1576).
+constexpr int kRowsFirstMaxRows = 512;
+
+bool rows_first(const PackedLinear& layer, int M) {
+  return layer.panel_width == 16 && M <= kRowsFirstMaxRows;
+}
+
+// gemm_cpu.cl's build for a layer's panel width on this device and the launch's item order.
+std::string cpu_options(const cl::DeviceInfo& device, const PackedLinear& layer,
+                        bool rows_first_order = false) {
   return "-DGEMM_MR=" + std::to_string(kCpuRows) +
          " -DGEMM_NV=" + std::to_string(layer.panel_width / 16) +
-         " -DGEMM_SW_PREFETCH=" + std::to_string(int(device.is_cpu() && !device.is_simulator()));
+         " -DGEMM_SW_PREFETCH=" + std::to_string(int(device.is_cpu() && !device.is_simulator())) +
+         " -DGEMM_ROWS_FIRST=" + std::to_string(int(rows_first_order));
 }
 
 // Leading dimensions resolved (0 = dense) and the residual's buffer or a null handle.
@@ -94,14 +106,15 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
   const int panels = (layer.N + layer.panel_width - 1) / layer.panel_width;
   const std::size_t gx = (panels + b.panels_per_item - 1) / b.panels_per_item;
   const std::size_t gy = (a.M + b.rows_per_item - 1) / b.rows_per_item;
-  cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu", cpu_options(ctx.device(), layer));
+  cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu",
+                                    cpu_options(ctx.device(), layer, rows_first(layer, a.M)));
   auto mem = [](const cl::Buffer* b) { return b ? b->get() : cl_mem(nullptr); };
   k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.panels, layer.bias, v.y, v.y_off, v.ldy,
          v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item, mem(a.x_ln.stats),
          mem(a.x_ln.stats ? &layer.fold_c : nullptr), mem(a.residual_ln.stats),
          mem(a.residual_ln.gamma), mem(a.residual_ln.beta), mem(a.stats_out),
          a.x_ln.stats ? a.x_ln.eps : a.residual_ln.eps);
-  ctx.launch(k, cl::Range(gx, gy), cl::Range(1, 1), profile_label(ctx, "gemm_cpu", layer, a));
+  ctx.launch(k, cl::Range(gx * gy), cl::Range(1), profile_label(ctx, "gemm_cpu", layer, a));
   if (a.stats_out) {
     // Every row's partials combined once, for all the GEMMs that read a LayerNorm of Y.
     cl::Kernel& finish =
