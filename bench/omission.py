@@ -17,7 +17,7 @@ the caches: what the weights' first pass from memory costs.
 The switch (SIGCL_OMIT) lives only in bench/omission.patch, never in the product: --build-only
 DIR makes a worktree of HEAD at DIR with the patch applied and builds its sigcl (a few minutes;
 `git worktree remove DIR` drops it), and --sigcl runs such a build, so the build's load has
-decayed before the timing starts (run that part under ../tools/quiet-run or after a pause).
+decayed before the timing starts (start that part on a quiet machine: /proc/loadavg).
 Without --sigcl the script builds in a scratch worktree first. An op left out leaves stale
 outputs behind, so the motion is meaningless and the patched build does not refuse non-finite
 values; only the timing counts. Variants run in a balanced order (as
