@@ -73,9 +73,7 @@ def step_seconds(sigcl, args, variant, scratch):
         cmd += ["--device", args.device]
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
     with open(out) as f:
-        record = json.load(f)["records"][0]
-    s = record["seconds_per_step"]
-    return s["median"] if isinstance(s, dict) else s
+        return json.load(f)["records"][0]["seconds_per_step"]
 
 
 def main(argv=None):

@@ -27,7 +27,7 @@ bool rows_first(const PackedLinear& layer, int M) {
 
 // gemm_cpu.cl's build for a layer's panel width on this device and the launch's item order.
 std::string cpu_options(const cl::DeviceInfo& device, const PackedLinear& layer,
-                        bool rows_first_order = false) {
+                        bool rows_first_order) {
   return "-DGEMM_MR=" + std::to_string(kCpuRows) +
          " -DGEMM_NV=" + std::to_string(layer.panel_width / 16) +
          " -DGEMM_SW_PREFETCH=" + std::to_string(int(device.is_cpu() && !device.is_simulator())) +
@@ -106,8 +106,9 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
   const int panels = (layer.N + layer.panel_width - 1) / layer.panel_width;
   const std::size_t gx = (panels + b.panels_per_item - 1) / b.panels_per_item;
   const std::size_t gy = (a.M + b.rows_per_item - 1) / b.rows_per_item;
-  cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu",
-                                    cpu_options(ctx.device(), layer, rows_first(layer, a.M)));
+  // gemm_row_stats below does not read GEMM_ROWS_FIRST: the same options, so one program.
+  const std::string options = cpu_options(ctx.device(), layer, rows_first(layer, a.M));
+  cl::Kernel& k = ctx.cached_kernel("gemm_cpu.cl", "gemm_cpu", options);
   auto mem = [](const cl::Buffer* b) { return b ? b->get() : cl_mem(nullptr); };
   k.args(a.M, layer.N, layer.K, v.x, v.x_off, v.ldx, layer.panels, layer.bias, v.y, v.y_off, v.ldy,
          v.r, v.r_off, v.ldr, int(a.act), b.rows_per_item, b.panels_per_item, mem(a.x_ln.stats),
@@ -117,8 +118,7 @@ void launch_gemm_cpu(cl::Context& ctx, const PackedLinear& layer, const LinearAr
   ctx.launch(k, cl::Range(gx * gy), cl::Range(1), profile_label(ctx, "gemm_cpu", layer, a));
   if (a.stats_out) {
     // Every row's partials combined once, for all the GEMMs that read a LayerNorm of Y.
-    cl::Kernel& finish =
-        ctx.cached_kernel("gemm_cpu.cl", "gemm_row_stats", cpu_options(ctx.device(), layer));
+    cl::Kernel& finish = ctx.cached_kernel("gemm_cpu.cl", "gemm_row_stats", options);
     finish.args(a.M, layer.N, *a.stats_out);
     ctx.launch(finish, cl::Range(std::size_t(a.M)), cl::Range(kRowStatsItems), "gemm_row_stats");
   }
