@@ -3,8 +3,9 @@
 # three stages, each in a build folder of its own:
 #   normal    build (Release) and run the whole test suite on the OpenCL device (SIGCL_DEVICE,
 #             else the default rule); tests that need a device fail without one;
-#   sanitize  the same suite built with ASan + UBSan (build-asan, -fno-sanitize-recover=all),
-#             LeakSanitizer on, suppressions only for PoCL/LLVM/ocl-icd (fuzz/lsan.supp);
+#   sanitize  the suite built with ASan + UBSan (build-asan, -fno-sanitize-recover=all),
+#             LeakSanitizer on, suppressions only for PoCL/LLVM/ocl-icd (fuzz/lsan.supp); the
+#             tests that run Python alone are normal's only (tests/CMakeLists.txt);
 #   fuzz      the libFuzzer harnesses (build-fuzz, clang-14) and fuzz/run.sh: every target on its
 #             committed corpus for SIGCL_FUZZ_SECONDS (default 30) seconds;
 #   format    tools/check-format.sh: the C++ sources against .clang-format (seconds);
