@@ -186,6 +186,23 @@ def measure(args, peers, names, log, load_log):
     return out
 
 
+def add_work(report, hello):
+    """Each peer's per-step rate (the fit's) in GFLOP/s of the model's counted work (sigcl's
+    `flops_per_step`, the same for every peer: they run the same ONNX file), as a fraction of
+    sigcl's peak probe, and per Python peer the ceiling: the sigcl / peer ratio sigcl would
+    reach per step at the probe's peak. A peer that runs more work per step than is counted
+    (ONNX Runtime's audio convolutions) does more than its figure says."""
+    flops, peak = hello.get("flops_per_step"), hello["peak"]["gflops"]
+    report["work"] = {"flops_per_step": flops, "peak_gflops": peak}
+    report["ceilings"] = {}
+    for name, p in report["peers"].items():
+        rate = flops / p["per_step_seconds"] / 1e9 if flops and p["per_step_seconds"] > 0 else None
+        p["per_step_gflops"] = rate
+        p["fraction_of_peak"] = rate / peak if rate and peak > 0 else None
+        if name in PYTHON_PEERS:
+            report["ceilings"][name] = peak / rate if rate else None
+
+
 def print_table(report, out=sys.stdout):
     peers = report["peers"]
     print(f"model {report['model']} ({'UNTRAINED' if report['untrained'] else 'trained'}): "
@@ -203,6 +220,17 @@ def print_table(report, out=sys.stdout):
         print(f"{name:18s} {p['fixed_seconds']:8.3f} {p['per_step_seconds']:8.4f}{cells}", file=out)
     for peer, ratios in report["ratios"].items():
         print(f"{'sigcl/' + peer:18s} {'':8s} {'':8s}" + "".join(cell(r, "x") for r in ratios), file=out)
+    work = report.get("work")
+    if work and work["flops_per_step"]:
+        print(f"per step (fit), of the {work['flops_per_step'] / 1e9:.2f} GFLOP counted in a denoiser call, "
+              f"against sigcl's {work['peak_gflops']:.1f} GFLOP/s peak probe:", file=out)
+        for name, p in peers.items():
+            if p["per_step_gflops"] is None:
+                continue
+            line = f"  {name:16s} {p['per_step_gflops']:7.1f} GFLOP/s {p['fraction_of_peak']:6.1%} of the peak"
+            if report["ceilings"].get(name):
+                line += f"; sigcl / {name} would be {report['ceilings'][name]:.2f}x at the peak"
+            print(line, file=out)
     loads = report["load"]
     print("load average (1 min), before/after each block: " +
           ", ".join(f"K={b['steps']} {b['before']}/{b['after']}" for b in loads["blocks"]), file=out)
@@ -276,6 +304,8 @@ def main(argv=None):
         "paper_rtx3090_fps": {"1000": 55, "100": 547, "20": 2802},
         "load": {"start": load_start, "end": load_average(), "blocks": load_log},
     }
+    if sig:
+        add_work(report, sig.hello)
     print_table(report)
     if args.json:
         tmp = args.json + ".tmp"

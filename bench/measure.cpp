@@ -284,12 +284,13 @@ void serve(const BenchOptions& o, std::istream& in, std::ostream& out) {
   const pipeline::Pipeline pipe(ctx, model);
   warm_up(ctx, pipe, {{request}}, {});
   const ops::Peak peak = ops::measure_peak(ctx);
+  const int windows =
+      sampler::plan_windows({frames_of(cfg, spec)}, {0}, cfg.window, cfg.overlap).batch();
   out << nlohmann::json{{"device", {{"name", dev.name}, {"platform", dev.platform_name}}},
                         {"untrained", model.untrained},
                         {"frames", frames_of(cfg, spec)},
-                        {"windows",
-                         sampler::plan_windows({frames_of(cfg, spec)}, {0}, cfg.window, cfg.overlap)
-                             .batch()},
+                        {"windows", windows},
+                        {"flops_per_step", step_flops(cfg, windows, cfg.window).total()},
                         {"peak", {{"gflops", peak.gflops}, {"gbps", peak.gbps}}}}
              .dump()
       << std::endl;

@@ -208,6 +208,9 @@ TEST_CASE("sigcl bench --serve: one JSON line per step count read, bad lines ref
   CHECK(lines[0].at("frames") == bench::frames_for_windows(tiny().config, 2));
   CHECK(lines[0].at("windows") == 2);
   CHECK(lines[0].at("peak").at("gflops").get<double>() > 0);
+  // bench/compare divides this by each peer's time per step.
+  CHECK(lines[0].at("flops_per_step").get<double>() ==
+        Approx(bench::step_flops(tiny().config, 2, tiny().config.window).total()));
   CHECK(lines[1].at("steps") == 3);
   CHECK(lines[2].at("steps") == 1);
   for (std::size_t i = 1; i < 3; ++i) {

@@ -61,6 +61,27 @@ TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one ru
     CHECK(ratio == Approx(j["peers"]["sigcl"]["results"][0]["fps"].get<double>() /
                           j["peers"][peer]["results"][0]["fps"].get<double>()));
   }
+  // Each peer's rate per step in the model's counted work, against sigcl's peak probe, and the
+  // ratio to sigcl that the peak would allow (tests/test_bench.cpp checks the count itself).
+  const double flops = j.at("work").at("flops_per_step");
+  const double peak = j.at("work").at("peak_gflops");
+  CHECK(flops > 0);
+  CHECK(peak > 0);
+  CHECK(r.output.find("GFLOP/s peak probe") != std::string::npos);
+  for (const char* peer : {"sigcl", "onnxruntime", "pytorch"}) {
+    INFO(peer);
+    const auto& p = j["peers"][peer];
+    const double per_step = p.at("per_step_seconds");
+    if (per_step <= 0) {  // noise on millisecond runs can tilt the fit: then no rate
+      CHECK(p.at("per_step_gflops").is_null());
+      continue;
+    }
+    const double rate = p.at("per_step_gflops");
+    CHECK(rate == Approx(flops / per_step / 1e9));
+    CHECK(p.at("fraction_of_peak").get<double>() == Approx(rate / peak));
+    if (std::string(peer) != "sigcl")
+      CHECK(j.at("ceilings").at(peer).get<double>() == Approx(peak / rate));
+  }
 }
 
 TEST_CASE("bench/compare --baseline: a second sigcl binary interleaved, and the load recorded") {
