@@ -31,6 +31,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PYTHON_PEERS = ("onnxruntime", "pytorch")
 BASELINE = "sigcl-baseline"
 SETTLE_SECONDS = 0.05  # between runs: the last peer's pool threads stop spinning
+# A peer's runs at one K spreading wider than this (max / min − 1) say the machine's speed moved
+# during the run: the table then says that its ratios resolve no better.
+NOISY_SPREAD = 0.10
 
 
 def int_list(text):
@@ -203,6 +206,17 @@ def add_work(report, hello):
             report["ceilings"][name] = peak / rate if rate else None
 
 
+def widest_spread(peers):
+    """{spread, peer, steps} of the direct block whose runs of one peer differ most (max / min − 1),
+    or None without a block of two runs or more."""
+    spreads = [(r["max_seconds"] / r["min_seconds"] - 1, name, r["steps"]) for name, p in peers.items()
+               for r in p["results"] if r["source"] == "direct" and r["repeats"] > 1 and r["min_seconds"] > 0]
+    if not spreads:
+        return None
+    spread, peer, steps = max(spreads)
+    return {"spread": spread, "peer": peer, "steps": steps}
+
+
 def print_table(report, out=sys.stdout):
     peers = report["peers"]
     print(f"model {report['model']} ({'UNTRAINED' if report['untrained'] else 'trained'}): "
@@ -240,6 +254,14 @@ def print_table(report, out=sys.stdout):
         if checks:
             print(f"{name} fit vs direct FPS: " +
                   ", ".join(f"K={k}: {f:.2f} vs {d:.2f} ({f / d - 1:+.1%})" for k, d, f in checks), file=out)
+    noise = report.get("noise")
+    if noise:
+        line = (f"widest spread of one peer's runs at one K (max / min - 1): {noise['spread']:.1%} "
+                f"({noise['peer']}, K={noise['steps']})")
+        if noise["spread"] > NOISY_SPREAD:
+            line += (f"; over {NOISY_SPREAD:.0%}: the machine's speed moved during the run, and a ratio "
+                     "here resolves no better than that")
+        print(line, file=out)
 
 
 def main(argv=None):
@@ -303,6 +325,7 @@ def main(argv=None):
                    for p in names if p != "sigcl" and sig},
         "paper_rtx3090_fps": {"1000": 55, "100": 547, "20": 2802},
         "load": {"start": load_start, "end": load_average(), "blocks": load_log},
+        "noise": widest_spread(results),
     }
     if sig:
         add_work(report, sig.hello)

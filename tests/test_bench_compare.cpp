@@ -30,7 +30,7 @@ TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one ru
   const std::string json = test::temp_dir() + "/compare.json";
   const auto r = test::run_command(root + "/bench/compare --model " + root +
                                    "/tests/data/tiny.onnx --windows 2 --steps 4 --fit-steps 1,4"
-                                   " --repeats 1 --sigcl " +
+                                   " --repeats 2 --sigcl " +
                                    SIGCL_CLI + " --json " + json);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
@@ -82,6 +82,16 @@ TEST_CASE("bench/compare on the tiny model: every peer, fit and ratios in one ru
     if (std::string(peer) != "sigcl")
       CHECK(j.at("ceilings").at(peer).get<double>() == Approx(peak / rate));
   }
+  // The widest spread of one peer's runs at one K, as the table states it.
+  double widest = -1;
+  for (const auto& [name, p] : j.at("peers").items())
+    for (const auto& res : p.at("results"))
+      if (res.at("source") == "direct" && res.at("repeats") > 1)
+        widest = std::max(
+            widest, res.at("max_seconds").get<double>() / res.at("min_seconds").get<double>() - 1);
+  REQUIRE(widest >= 0);
+  CHECK(j.at("noise").at("spread").get<double>() == Approx(widest));
+  CHECK(r.output.find("widest spread of one peer's runs") != std::string::npos);
 }
 
 TEST_CASE("bench/compare --baseline: a second sigcl binary interleaved, and the load recorded") {
