@@ -77,19 +77,7 @@ def main(argv=None):
 
     denoiser = peers.OrtDenoiser(args.model, args.threads)
     utterance = peers.synthetic_utterance(denoiser.cfg, args.windows, 0)
-
-    captured = {}
-    real_call = denoiser.__call__
-
-    def capture(x_t, timestep, audio, text_tokens, global_embedding):
-        if not captured:
-            captured.update(x_t=x_t.numpy(), timestep=timestep.numpy(), audio=audio.numpy(),
-                            text_tokens=text_tokens.numpy(),
-                            global_embedding=global_embedding.numpy())
-        return real_call(x_t, timestep, audio, text_tokens, global_embedding)
-
-    capture.cfg = denoiser.cfg
-    sample(capture, [utterance], [], 0, 1, mode="none")
+    captured = peers.first_call_feeds(denoiser, utterance)
     sets = option_sets(args.threads)
     if args.sets:
         wanted = [w.strip() for w in args.sets.split(",") if w.strip()]

@@ -94,6 +94,24 @@ class OrtDenoiser:
         return torch.from_numpy(self.session.run(["x0"], feeds)[0])
 
 
+def first_call_feeds(denoiser, utterance):
+    """The ONNX feeds {name: array} of the sampler's first denoiser call on `utterance` (one
+    1-step sample() through a capturing wrapper): the model's inputs exactly as the peer gets them."""
+    from reference_sampler import sample
+
+    captured = {}
+
+    def capture(x_t, timestep, audio, text_tokens, global_embedding):
+        if not captured:
+            captured.update(x_t=x_t.numpy(), timestep=timestep.numpy(), audio=audio.numpy(),
+                            text_tokens=text_tokens.numpy(), global_embedding=global_embedding.numpy())
+        return denoiser(x_t, timestep, audio, text_tokens, global_embedding)
+
+    capture.cfg = denoiser.cfg
+    sample(capture, [utterance], [], 0, 1, mode="none")
+    return captured
+
+
 def loaded_blas():
     """The BLAS library this process mapped (torch's GEMMs go through it)."""
     with open("/proc/self/maps") as f:

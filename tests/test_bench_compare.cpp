@@ -164,3 +164,27 @@ TEST_CASE("bench/ort_options.py --sets: the peer's own set and the named ones, o
   CHECK(bad.exit_code == 2);
   CHECK(bad.output.find("unknown option set(s) graph fancy") != std::string::npos);
 }
+
+TEST_CASE(
+    "bench/ort_profile.py: ONNX Runtime's kernel time per operator type, shares summing to 1") {
+  const std::string root = venv_root();
+  const std::string json = test::temp_dir() + "/ort_profile.json";
+  const std::string cmd = root + "/.venv/bin/python " + root + "/bench/ort_profile.py --model " +
+                          root + "/tests/data/tiny.onnx --windows 2";
+  const auto r = test::run_command(cmd + " --calls 2 --json " + json);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("\nMatMul ") != std::string::npos);
+  std::ifstream f(json);
+  const auto j = nlohmann::json::parse(f);
+  CHECK(j.at("format") == "sigcl-ort-profile-1");
+  CHECK(j.at("wall_ms_per_call").get<double>() > 0);
+  double ms = 0, share = 0;
+  for (const auto& op : j.at("ops")) {
+    ms += op.at("ms_per_call").get<double>();
+    share += op.at("share").get<double>();
+  }
+  CHECK(ms == Approx(j.at("kernel_ms_per_call").get<double>()));
+  CHECK(share == Approx(1.0));
+  CHECK(test::run_command(cmd + " --calls 0").exit_code == 2);
+}
