@@ -18,7 +18,10 @@ table). Where a peer has both, the table shows its fit against the direct measur
 --baseline adds a second sigcl binary (a build of an earlier commit) as the peer
 "sigcl-baseline", interleaved like the others, so a before/after ratio is taken in one run. The
 1-minute load average (/proc/loadavg) is recorded before and after every block of runs and
-printed with the table: a figure taken on a busy machine says so.
+printed with the table: a figure taken on a busy machine says so. Under the table, each peer's
+per-step rate in GFLOP/s of the model's counted work against sigcl's peak probe, the sigcl / peer
+ratio the peak itself would allow (the ceiling), and the widest spread of one peer's runs at one
+K, with a warning when it says the machine's speed moved.
 """
 import argparse
 import json
