@@ -284,11 +284,11 @@ void serve(const BenchOptions& o, std::istream& in, std::ostream& out) {
   const pipeline::Pipeline pipe(ctx, model);
   warm_up(ctx, pipe, {{request}}, {});
   const ops::Peak peak = ops::measure_peak(ctx);
-  const int windows =
-      sampler::plan_windows({frames_of(cfg, spec)}, {0}, cfg.window, cfg.overlap).batch();
+  const int frames = frames_of(cfg, spec);
+  const int windows = sampler::plan_windows({frames}, {0}, cfg.window, cfg.overlap).batch();
   out << nlohmann::json{{"device", {{"name", dev.name}, {"platform", dev.platform_name}}},
                         {"untrained", model.untrained},
-                        {"frames", frames_of(cfg, spec)},
+                        {"frames", frames},
                         {"windows", windows},
                         {"flops_per_step", step_flops(cfg, windows, cfg.window).total()},
                         {"peak", {{"gflops", peak.gflops}, {"gbps", peak.gbps}}}}
